@@ -1,0 +1,128 @@
+// The finemotion command. This is the only file that includes CLI11 (slow to compile); each
+// subcommand's logic lives in its own *_command.cc and is called with plain option structs.
+// Errors are mapped to exit codes here, in one place (cli/exit_codes.h).
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "cli/exit_codes.h"
+#include "cli/zones_command.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+
+namespace {
+
+using namespace finemotion;
+
+constexpr const char* kZonesFooter = R"(
+What it reports (docs/entry-zones.md explains every number and its source):
+  entry angle theta_e = acos(r/R), radial clearance c_r and ratio c, friction degraded by
+  the orientation uncertainty (mu', eq. 22, and the exact tan(phi - theta_u)), the direct
+  window, the one-point window and zone (reconstructed, PHYSICS.md section 6), and the
+  class of the task's position uncertainty: direct, one_point, two_point or search.
+  Whitney's two-point geometry, wedging and jamming diagram are given as cross-checks.
+
+Examples:
+  finemotion zones data/tasks/planar_peg_in_hole.yaml
+  finemotion zones data/tasks/cylinder_peg_in_hole.yaml --json -o zones.json
+  finemotion zones T.yaml --svg zones.svg --csv cells.csv --theta-unc "0, 0.5 deg, 1 deg"
+
+Values with units: plain numbers are SI (m, rad); strings may carry a unit, e.g.
+  "20 um", "0.05 mm", "0.5 deg". Output files are written atomically: on any error no file
+  is created or changed.
+Exit codes: 0 done; 2 bad input or usage (one line says why); 3 internal error.)";
+
+CLI::App* AddZones(CLI::App& app, cli::ZonesOptions& options) {
+  CLI::App* zones = app.add_subcommand(
+      "zones",
+      "Entry zones of a peg-in-hole task: can it work, and with which strategy? Reads the "
+      "task file and prints the entry analysis (text, or JSON with --json) and a zone map "
+      "over (radial clearance, position uncertainty) for several orientation uncertainties.");
+  zones->add_option("TASK", options.task_path, "task file (YAML, finemotion: 1)")
+      ->required()
+      ->type_name("TASK.yaml");
+  zones->add_flag("--json", options.json, "print one JSON object (finemotion.zones/1)");
+  zones
+      ->add_option("-o,--output", options.output_path, "write the report to FILE instead of stdout")
+      ->type_name("FILE");
+  zones
+      ->add_option("--csv", options.csv_path,
+                   "write the map's cells to FILE: theta_unc_rad, clearance_m, "
+                   "position_uncertainty_m, class")
+      ->type_name("FILE");
+  zones
+      ->add_option("--svg", options.svg_path,
+                   "draw the map to FILE (SVG): the classes at the task's theta_u, one "
+                   "boundary per theta_u, the task marked")
+      ->type_name("FILE");
+  zones
+      ->add_option("--theta-unc", options.theta_unc,
+                   "orientation uncertainties of the map, comma-separated angles "
+                   "(default: 0, 0.5 deg, 1 deg, 2 deg and the task's)")
+      ->type_name("LIST");
+  zones->add_option("--grid", options.grid, "map cells per axis")
+      ->check(CLI::Range(2, 4096))
+      ->capture_default_str();
+  zones
+      ->add_option("--depth", options.depth,
+                   "depth of the Whitney two-point and jamming checks (default: the hole "
+                   "depth)")
+      ->type_name("LENGTH");
+  zones
+      ->add_option("--max-clearance", options.max_clearance,
+                   "right end of the clearance axis (default: 3 c_r)")
+      ->type_name("LENGTH");
+  zones
+      ->add_option("--max-uncertainty", options.max_uncertainty,
+                   "top of the position-uncertainty axis (default: above the task's and "
+                   "the one-point zones)")
+      ->type_name("LENGTH");
+  zones->footer(kZonesFooter);
+  return zones;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "finemotion plans, emits and verifies force strategies for robotic fine-motion "
+      "assembly (peg-in-hole, stacking), after Shekhar & Khatib's operational-space hybrid "
+      "position/force control with a movable reference point.",
+      "finemotion"};
+  app.set_version_flag("--version", std::string("finemotion ") + FINEMOTION_VERSION);
+  app.require_subcommand(1);
+  app.footer("Run 'finemotion <command> --help' for a command's options and examples.");
+  cli::ZonesOptions zones_options;
+  const CLI::App* zones = AddZones(app, zones_options);
+
+  try {
+    app.parse(argc, argv);
+    if (zones->parsed()) return cli::RunZones(zones_options, std::cout);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "finemotion: error: " << e.what() << " (see 'finemotion --help')\n";
+    return cli::kExitBadInput;
+  } catch (const io::InputError& e) {
+    std::cerr << "finemotion: error: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const io::OutputError& e) {
+    std::cerr << "finemotion: error: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "finemotion: error: " << e.what() << "\n";
+    return cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "finemotion: internal error: " << e.what()
+              << " (please report it with the command and the task file)\n";
+    return cli::kExitInternal;
+  }
+  return cli::kExitOk;
+}

@@ -1,0 +1,106 @@
+#include "cli/zones_command.h"
+
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "cli/exit_codes.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/task_loader.h"
+#include "io/units.h"
+#include "planner/entry_analysis.h"
+#include "planner/entry_report.h"
+#include "planner/zone_map.h"
+
+namespace finemotion::cli {
+namespace {
+
+// Where a command-line value came from: an option, no file, no line.
+io::InputLocation OptionField(std::string_view option) {
+  io::InputLocation where;
+  where.field = option;
+  return where;
+}
+
+// A command-line value with a unit; the message names the option.
+double ParseOptionQuantity(std::string_view option, std::string_view text, io::Quantity q) {
+  try {
+    return io::ParseQuantity(text, q);
+  } catch (const std::invalid_argument& e) {
+    throw io::InputError(OptionField(option), "'" + std::string(text) + "': " + e.what());
+  }
+}
+
+std::vector<double> ParseAngleList(std::string_view text) {
+  std::vector<double> angles;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    std::string_view item = text.substr(start, comma - start);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    if (item.empty()) {
+      throw io::InputError(OptionField("--theta-unc"),
+                           "'" + std::string(text) + "': empty item in the list");
+    }
+    angles.push_back(ParseOptionQuantity("--theta-unc", item, io::Quantity::kAngle));
+    start = comma + 1;
+  }
+  return angles;
+}
+
+std::optional<double> ParseOptionalLength(std::string_view option, const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  const double value = ParseOptionQuantity(option, text, io::Quantity::kLength);
+  if (!(value > 0)) {
+    throw io::InputError(OptionField(option), "'" + text + "' must be positive");
+  }
+  return value;
+}
+
+}  // namespace
+
+int RunZones(const ZonesOptions& options, std::ostream& out) {
+  const io::Task task = io::LoadTask(options.task_path);
+  if (task.kind != io::TaskKind::kPegInHole) {
+    io::InputLocation where = OptionField("task");
+    where.file = task.source;
+    throw io::InputError(where, std::string(io::ToString(task.kind)) +
+                                    ": zones analyses peg_in_hole tasks; a stacking task has no "
+                                    "entry zones");
+  }
+
+  planner::EntryOptions entry_options;
+  entry_options.check_depth = ParseOptionalLength("--depth", options.depth);
+  const planner::EntryAnalysis analysis = planner::AnalyzeEntry(task, entry_options);
+
+  std::vector<double> theta_unc;
+  if (!options.theta_unc.empty()) theta_unc = ParseAngleList(options.theta_unc);
+  planner::ZoneMapRange range;
+  range.clearance_max = ParseOptionalLength("--max-clearance", options.max_clearance).value_or(0.0);
+  range.delta_max = ParseOptionalLength("--max-uncertainty", options.max_uncertainty).value_or(0.0);
+  const planner::ZoneMapSpec spec =
+      planner::MakeZoneMapSpec(analysis, options.grid, theta_unc, range);
+  planner::ZoneMap map;
+  try {
+    map = planner::CalcZoneMap(spec);
+  } catch (const std::invalid_argument& e) {
+    throw io::InputError(OptionField("zone map"), e.what());
+  }
+
+  // Everything is computed before anything is written.
+  const std::string report = options.json ? planner::EntryReportJson(analysis, &map, task.source)
+                                          : planner::EntryReportText(analysis, &map, task.source);
+  std::vector<io::FileContents> files;
+  if (!options.output_path.empty()) files.push_back({options.output_path, report});
+  if (!options.csv_path.empty()) files.push_back({options.csv_path, planner::ZoneMapCsv(map)});
+  if (!options.svg_path.empty()) {
+    files.push_back({options.svg_path, planner::ZoneMapSvg(map, analysis, task.source)});
+  }
+  io::WriteFilesAtomically(files);
+  if (options.output_path.empty()) out << report << std::flush;
+  return kExitOk;
+}
+
+}  // namespace finemotion::cli

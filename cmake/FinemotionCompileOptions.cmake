@@ -1,0 +1,26 @@
+# Warning and sanitizer flags shared by every finemotion target.
+add_library(finemotion_compile_options INTERFACE)
+target_compile_options(finemotion_compile_options INTERFACE -Wall -Wextra -Wpedantic)
+if(FINEMOTION_WERROR)
+  target_compile_options(finemotion_compile_options INTERFACE -Werror)
+endif()
+if(FINEMOTION_SANITIZE)
+  # -fno-sanitize-recover makes UBSan findings fail the test instead of only printing.
+  set(_fm_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(finemotion_compile_options INTERFACE ${_fm_san})
+  target_link_options(finemotion_compile_options INTERFACE ${_fm_san})
+endif()
+
+# finemotion_add_library(<folder> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# Declares finemotion_<folder> with the alias finemotion::<folder>; the include root is the
+# repository root, so headers are included as "<folder>/<file>.h".
+function(finemotion_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(finemotion_${name} STATIC ${ARG_SOURCES})
+  add_library(finemotion::${name} ALIAS finemotion_${name})
+  target_include_directories(finemotion_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  target_link_libraries(finemotion_${name}
+    PUBLIC ${ARG_PUBLIC_DEPS}
+    PRIVATE finemotion_compile_options ${ARG_PRIVATE_DEPS})
+endfunction()

@@ -1,0 +1,14 @@
+# Third-party packages, all from Debian 12 (scripts/setup.sh installs them; see
+# docs/dependencies.md for why each is here). Eigen must come before CGAL when CGAL
+# arrives: CGAL prepends a FindEigen3 module that defines no Eigen3::Eigen.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp 0.7 REQUIRED CONFIG)
+find_package(nlohmann_json 3.11 REQUIRED CONFIG)
+find_package(CLI11 2.1 REQUIRED CONFIG)
+if(FINEMOTION_BUILD_TESTS)
+  find_package(GTest 1.12 REQUIRED CONFIG)
+  find_package(tinyxml2 REQUIRED CONFIG)
+endif()
+if(FINEMOTION_BUILD_BENCH)
+  find_package(benchmark 1.7 REQUIRED CONFIG)
+endif()

@@ -1,0 +1,16 @@
+#include "geometry/demand.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace finemotion::geometry::internal {
+
+void DemandFailed(std::string_view condition, std::string_view message,
+                  std::source_location where) {
+  // std::logic_error: the CLI maps it to exit code 3 (internal error).
+  throw std::logic_error(std::string("internal error: ") + where.file_name() + ":" +
+                         std::to_string(where.line()) + ": FM_DEMAND(" + std::string(condition) +
+                         ") failed: " + std::string(message));
+}
+
+}  // namespace finemotion::geometry::internal

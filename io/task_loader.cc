@@ -1,0 +1,327 @@
+#include "io/task_loader.h"
+
+// One parse function per section, each over a MapReader (io/detail/yaml_reader.h) that
+// declares the section's keys, reads them and rejects what it did not read. Adding a
+// section (robot, controller, limits, success) is: its keys in kTaskKeys, a Parse<Section>
+// function here, one call in ParseTask, a member in Task, a part in docs/task-file.md.
+//
+// Messages echo values as the user wrote them (MapReader::Text), never recomputed SI
+// numbers: the user must find the text in the file.
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "geometry/demand.h"
+#include "geometry/parts.h"
+#include "io/detail/yaml_reader.h"
+#include "io/input_error.h"
+#include "io/units.h"
+
+namespace finemotion::io {
+namespace {
+
+using detail::MapReader;
+using detail::ValueReader;
+using geometry::HoleShape;
+using geometry::PegShape;
+
+// The keys of each section, a public contract (docs/task-file.md): never rename one within a
+// format version.
+constexpr auto kTaskKeys = std::to_array<std::string_view>(
+    {"finemotion", "task", "dimension", "peg", "hole", "base", "contact", "uncertainty"});
+constexpr auto kPegKeys = std::to_array<std::string_view>({"shape", "radius", "length", "mass"});
+constexpr auto kHoleKeys =
+    std::to_array<std::string_view>({"shape", "radius", "depth", "chamfer", "chamfer_angle"});
+constexpr auto kBaseKeys = std::to_array<std::string_view>({"shape", "radius", "depth"});
+constexpr auto kContactKeys = std::to_array<std::string_view>({"friction"});
+constexpr auto kUncertaintyKeys = std::to_array<std::string_view>({"position", "orientation"});
+
+constexpr std::array<PegShape, 3> kPegShapes = {PegShape::kRectangle, PegShape::kCylinder,
+                                                PegShape::kBox};
+constexpr std::array<HoleShape, 3> kHoleShapes = {HoleShape::kSlot, HoleShape::kRound,
+                                                  HoleShape::kSquare};
+constexpr std::array<std::string_view, 1> kBaseShapes = {"plate"};
+
+constexpr double kDefaultChamferAngle = std::numbers::pi / 4;  // 45 deg, the usual chamfer
+constexpr double kRightAngle = std::numbers::pi / 2;
+
+struct FileCloser {
+  void operator()(std::FILE* stream) const { std::fclose(stream); }
+};
+
+InputLocation InFile(const std::string& file) {
+  InputLocation where;
+  where.file = file;
+  return where;
+}
+
+template <typename Shape, std::size_t N>
+std::vector<std::string_view> NamesOf(const std::array<Shape, N>& shapes) {
+  std::vector<std::string_view> names;
+  for (Shape shape : shapes) names.push_back(geometry::ToString(shape));
+  return names;
+}
+
+// "cylinder or box": the shapes a task of `dimension` takes.
+template <typename Shape, std::size_t N>
+std::string NamesForDimension(const std::array<Shape, N>& shapes, int dimension) {
+  std::vector<std::string_view> names;
+  for (Shape shape : shapes) {
+    if (geometry::DimensionOf(shape) == dimension) names.push_back(geometry::ToString(shape));
+  }
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
+    text += names[i];
+  }
+  return text;
+}
+
+// A size: finite (ParseQuantity) and > 0.
+double RequiredPositive(MapReader& map, std::string_view key, Quantity quantity) {
+  const double value = map.RequiredQuantity(key, quantity);
+  if (!(value > 0)) map.Fail(key, map.Text(key) + " must be positive");
+  return value;
+}
+
+double OptionalNonNegative(MapReader& map, std::string_view key, Quantity quantity,
+                           double default_si) {
+  const double value = map.OptionalQuantity(key, quantity, default_si);
+  if (value < 0) map.Fail(key, map.Text(key) + " must not be negative");
+  return value;
+}
+
+// An angle in [0, 90 deg), or (0, 90 deg) if `zero_allowed` is false. 90 deg converts to
+// exactly the double nearest pi/2, so "90 deg" and "1.5707963267948966" are both rejected.
+void CheckBelowRightAngle(const MapReader& map, std::string_view key, double angle,
+                          bool zero_allowed) {
+  if (angle >= kRightAngle || (!zero_allowed && angle <= 0)) {
+    map.Fail(key, map.Text(key) + (zero_allowed ? " must be less than 90 deg"
+                                                : " must lie strictly between 0 and 90 deg"));
+  }
+}
+
+void CheckFormatVersion(MapReader& root) {
+  const int version = root.Required("finemotion",
+                                    "the task format version (a task file starts with "
+                                    "'finemotion: " +
+                                        std::to_string(kTaskFormatVersion) + "')")
+                          .AsInt();
+  if (version != kTaskFormatVersion) {
+    root.Fail("finemotion", root.Text("finemotion") +
+                                " is not a supported task format version; this build reads " +
+                                std::to_string(kTaskFormatVersion));
+  }
+}
+
+TaskKind ParseTaskKind(MapReader& root) {
+  constexpr std::array<TaskKind, 2> kKinds = {TaskKind::kPegInHole, TaskKind::kStacking};
+  std::vector<std::string_view> names;
+  for (TaskKind kind : kKinds) names.push_back(ToString(kind));
+  // RequiredChoice returns an element of `names`, so its position is the kind's.
+  const std::string_view name = root.RequiredChoice("task", names);
+  const auto at = std::find(names.begin(), names.end(), name);
+  FM_DEMAND(at != names.end(), "RequiredChoice returned a name that is not a TaskKind");
+  return kKinds[static_cast<std::size_t>(at - names.begin())];
+}
+
+int ParseDimension(MapReader& root) {
+  const int dimension = root.RequiredInt("dimension");
+  if (dimension != 2 && dimension != 3) {
+    root.Fail("dimension", root.Text("dimension") + " is neither 2 (planar) nor 3 (spatial)");
+  }
+  return dimension;
+}
+
+geometry::Peg ParsePeg(MapReader& map, int dimension) {
+  geometry::Peg peg;
+  peg.shape = *geometry::ParsePegShape(map.RequiredChoice("shape", NamesOf(kPegShapes)));
+  if (geometry::DimensionOf(peg.shape) != dimension) {
+    map.Fail("shape", map.Text("shape") + " is a " +
+                          std::to_string(geometry::DimensionOf(peg.shape)) +
+                          "D shape but dimension is " + std::to_string(dimension) + "; use " +
+                          NamesForDimension(kPegShapes, dimension));
+  }
+  peg.radius = RequiredPositive(map, "radius", Quantity::kLength);
+  peg.length = RequiredPositive(map, "length", Quantity::kLength);
+  peg.mass = RequiredPositive(map, "mass", Quantity::kMass);
+  map.Finish();
+  return peg;
+}
+
+// `peg_map` is the peg section as read, for echoing the peg's values in messages.
+geometry::Hole ParseHole(MapReader& map, const geometry::Peg& peg, const MapReader& peg_map,
+                         int dimension) {
+  geometry::Hole hole;
+  hole.shape = *geometry::ParseHoleShape(map.RequiredChoice("shape", NamesOf(kHoleShapes)));
+  if (geometry::DimensionOf(hole.shape) != dimension) {
+    map.Fail("shape", map.Text("shape") + " is a " +
+                          std::to_string(geometry::DimensionOf(hole.shape)) +
+                          "D shape but dimension is " + std::to_string(dimension) + "; use " +
+                          NamesForDimension(kHoleShapes, dimension));
+  }
+  if (hole.shape != geometry::MatchingHole(peg.shape)) {
+    map.Fail("shape", map.Text("shape") + " does not take a " + peg_map.Text("shape") +
+                          " peg (peg.shape); use " +
+                          std::string(geometry::ToString(geometry::MatchingHole(peg.shape))));
+  }
+  hole.radius = RequiredPositive(map, "radius", Quantity::kLength);
+  if (!(hole.radius > peg.radius)) {
+    map.Fail("radius",
+             map.Text("radius") + " must exceed peg.radius (" + peg_map.Text("radius") + ")");
+  }
+  hole.depth = RequiredPositive(map, "depth", Quantity::kLength);
+  hole.chamfer = OptionalNonNegative(map, "chamfer", Quantity::kLength, 0.0);
+  hole.chamfer_angle =
+      map.OptionalQuantity("chamfer_angle", Quantity::kAngle, kDefaultChamferAngle);
+  if (map.Has("chamfer_angle")) {
+    CheckBelowRightAngle(map, "chamfer_angle", hole.chamfer_angle, /*zero_allowed=*/false);
+  }
+  // The chamfer face rises chamfer * tan(angle) from the bore to the top surface; a chamfer
+  // that deep leaves no bore to guide the peg.
+  if (hole.chamfer > 0 && hole.chamfer * std::tan(hole.chamfer_angle) >= hole.depth) {
+    const std::string angle =
+        map.Has("chamfer_angle") ? map.Text("chamfer_angle") : "45 deg (the default angle)";
+    map.Fail("chamfer", map.Text("chamfer") + " at " + angle +
+                            " is as deep as the hole or deeper (hole.depth " + map.Text("depth") +
+                            "); it must leave a bore");
+  }
+  map.Finish();
+  return hole;
+}
+
+geometry::Plate ParseBase(MapReader& map) {
+  map.RequiredChoice("shape", kBaseShapes);  // one shape today; the key keeps room for more
+  geometry::Plate base;
+  base.radius = RequiredPositive(map, "radius", Quantity::kLength);
+  base.depth = RequiredPositive(map, "depth", Quantity::kLength);
+  map.Finish();
+  return base;
+}
+
+double ParseFrictionValue(const ValueReader& value) {
+  const double mu = value.AsQuantity(Quantity::kDimensionless);
+  if (mu < 0) value.Fail(value.Text() + " must not be negative");
+  return mu;
+}
+
+Friction ParseContact(MapReader& map) {
+  const ValueReader friction = map.Required("friction", "a number or a range [low, high]");
+  Friction result;
+  if (friction.IsSequence()) {
+    const std::vector<ValueReader> bounds = friction.AsSequence();
+    if (bounds.size() != 2) {
+      friction.Fail("expects a range [low, high], got " + std::to_string(bounds.size()) +
+                    (bounds.size() == 1 ? " value" : " values"));
+    }
+    result.low = ParseFrictionValue(bounds[0]);
+    result.high = ParseFrictionValue(bounds[1]);
+    if (result.low > result.high) {
+      friction.Fail("low " + bounds[0].Text() + " must not exceed high " + bounds[1].Text());
+    }
+  } else if (friction.node().IsScalar()) {
+    result.low = result.high = ParseFrictionValue(friction);
+  } else {
+    friction.Fail("expects a number or a range [low, high], got " + friction.Describe());
+  }
+  map.Finish();
+  return result;
+}
+
+Uncertainty ParseUncertainty(MapReader& map) {
+  // Both default to 0: a certain task is legitimate (e.g. to see the ideal entry zone).
+  Uncertainty uncertainty;
+  uncertainty.position = OptionalNonNegative(map, "position", Quantity::kLength, 0.0);
+  uncertainty.orientation = OptionalNonNegative(map, "orientation", Quantity::kAngle, 0.0);
+  if (map.Has("orientation")) {
+    CheckBelowRightAngle(map, "orientation", uncertainty.orientation, /*zero_allowed=*/true);
+  }
+  map.Finish();
+  return uncertainty;
+}
+
+}  // namespace
+
+Task ParseTask(std::string_view yaml_text, std::string_view source_name) {
+  const std::string file(source_name);
+  MapReader root = MapReader::Document(detail::LoadYamlDocument(yaml_text, file), file);
+  // The version first: a file for another version may have other keys, and "unsupported
+  // version" is the message that helps there.
+  CheckFormatVersion(root);
+  root.ExpectKeys(kTaskKeys);
+
+  Task task;
+  task.source = file;
+  task.kind = ParseTaskKind(root);
+  task.dimension = ParseDimension(root);
+
+  MapReader peg_map = root.RequiredMap("peg", kPegKeys);
+  task.peg = ParsePeg(peg_map, task.dimension);
+
+  if (task.kind == TaskKind::kPegInHole) {
+    if (root.Has("base")) {
+      root.Fail("base",
+                "a peg_in_hole task has no base; describe the part with the hole "
+                "in 'hole'");
+    }
+    MapReader hole_map = root.RequiredMap("hole", kHoleKeys);
+    task.hole = ParseHole(hole_map, task.peg, peg_map, task.dimension);
+  } else {
+    if (root.Has("hole")) {
+      root.Fail("hole",
+                "a stacking task has no hole; describe the part under the peg in "
+                "'base'");
+    }
+    MapReader base_map = root.RequiredMap("base", kBaseKeys);
+    task.base = ParseBase(base_map);
+  }
+
+  MapReader contact_map = root.RequiredMap("contact", kContactKeys);
+  task.friction = ParseContact(contact_map);
+
+  if (std::optional<MapReader> uncertainty_map =
+          root.OptionalMap("uncertainty", kUncertaintyKeys)) {
+    task.uncertainty = ParseUncertainty(*uncertainty_map);
+  }
+
+  root.Finish();
+  return task;
+}
+
+Task LoadTask(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code status_error;  // a failed status() leaves the reason to fopen below
+  const std::filesystem::file_status status = std::filesystem::status(path, status_error);
+  if (status.type() == std::filesystem::file_type::not_found) {
+    throw InputError(InFile(file), "file not found");
+  }
+  if (status.type() == std::filesystem::file_type::directory) {
+    throw InputError(InFile(file), "is a directory, not a task file");
+  }
+  // stdio rather than an ifstream: a stream reports a read error (EIO, a file that vanished
+  // on a network share) as a plain end of file, and the task would be parsed half-read.
+  const auto reason = [] { return std::string(errno != 0 ? std::strerror(errno) : "unknown"); };
+  errno = 0;
+  std::unique_ptr<std::FILE, FileCloser> stream(std::fopen(file.c_str(), "rb"));
+  if (!stream) throw InputError(InFile(file), "cannot be opened: " + reason());
+  std::string contents;
+  char buffer[1 << 16];
+  std::size_t count = 0;
+  while ((count = std::fread(buffer, 1, sizeof buffer, stream.get())) > 0) {
+    contents.append(buffer, count);
+  }
+  if (std::ferror(stream.get())) throw InputError(InFile(file), "cannot be read: " + reason());
+  return ParseTask(contents, file);
+}
+
+}  // namespace finemotion::io
