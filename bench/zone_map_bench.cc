@@ -1,9 +1,11 @@
 // Entry-zone map throughput (DESIGN.md target: at least 1e6 cells per second).
 // BM_ZoneMap is the library's path (thresholds once per clearance column); the baseline
 // BM_ZoneMapPerCell computes the thresholds afresh for every cell, as a naive map would.
+// BM_CalcZoneMap adds what the command does besides (validation, boundary curves).
 
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -38,6 +40,19 @@ void BM_ZoneMap(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(cells.size()));
 }
 BENCHMARK(BM_ZoneMap)->Arg(100)->Arg(400)->Arg(1000);
+
+// The whole map as `finemotion zones` computes it: validation, cells and boundary curves.
+void BM_CalcZoneMap(benchmark::State& state) {
+  const ZoneMapSpec spec = BenchSpec(static_cast<int>(state.range(0)));
+  std::int64_t cells = 0;
+  for (auto _ : state) {
+    const ZoneMap map = CalcZoneMap(spec);
+    cells = static_cast<std::int64_t>(map.cells.size());
+    benchmark::DoNotOptimize(map.cells.data());
+  }
+  state.SetItemsProcessed(state.iterations() * cells);
+}
+BENCHMARK(BM_CalcZoneMap)->Arg(120)->Arg(1000);
 
 void BM_ZoneMapPerCell(benchmark::State& state) {
   const ZoneMapSpec spec = BenchSpec(static_cast<int>(state.range(0)));

@@ -269,7 +269,7 @@ void SvgPlot::Marker(double x, double y, const std::string& label, const SvgStyl
   writer_.EndGroup();
 }
 
-void SvgPlot::Legend(const std::vector<LegendEntry>& entries) {
+void SvgPlot::Legend(const std::vector<LegendEntry>& entries, LegendCorner corner) {
   if (entries.empty()) return;
   double widest_label = 0;
   for (const LegendEntry& entry : entries) {
@@ -277,8 +277,10 @@ void SvgPlot::Legend(const std::vector<LegendEntry>& entries) {
   }
   const double width = 2 * kLegendPaddingPx + kLegendSampleWidthPx + kLegendGapPx + widest_label;
   const double height = 2 * kLegendPaddingPx + kLegendRowPx * static_cast<double>(entries.size());
-  const double box_x = right_ - kLegendInsetPx - width;
-  const double box_y = top_ + kLegendInsetPx;
+  const bool left = corner == LegendCorner::kTopLeft || corner == LegendCorner::kBottomLeft;
+  const bool top = corner == LegendCorner::kTopLeft || corner == LegendCorner::kTopRight;
+  const double box_x = left ? left_ + kLegendInsetPx : right_ - kLegendInsetPx - width;
+  const double box_y = top ? top_ + kLegendInsetPx : bottom_ - kLegendInsetPx - height;
 
   writer_.BeginGroup("legend");
   writer_.Rect(box_x, box_y, width, height,

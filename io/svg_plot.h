@@ -24,6 +24,9 @@ struct LegendEntry {
   bool swatch = false;  // true: a filled square (for regions); false: a line sample
 };
 
+// Which corner of the plot area a legend goes into: the one the data leave empty.
+enum class LegendCorner { kTopRight, kTopLeft, kBottomRight, kBottomLeft };
+
 class SvgPlot {
  public:
   // Margins in px between the canvas edge and the plot area: room for the y tick labels and
@@ -45,8 +48,9 @@ class SvgPlot {
   // A filled rectangle between data corners (x0, y0) and (x1, y1), e.g. a map cell.
   void Rect(double x0, double y0, double x1, double y1, const SvgStyle& style);
   void Marker(double x, double y, const std::string& label, const SvgStyle& style);
-  // Legend box in the top-right corner of the plot area.
-  void Legend(const std::vector<LegendEntry>& entries);
+  // Legend box in a corner of the plot area (top-right unless told).
+  void Legend(const std::vector<LegendEntry>& entries,
+              LegendCorner corner = LegendCorner::kTopRight);
 
   // Tick values 1, 2 or 5 x 10^k apart covering [min, max], at most about `max_ticks`.
   static std::vector<double> NiceTicks(double min, double max, int max_ticks = 8);

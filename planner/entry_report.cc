@@ -505,7 +505,8 @@ std::string ZoneMapSvg(const ZoneMap& map, const EntryAnalysis& a, const std::st
   }
   plot.Marker(a.radial_clearance, a.position_uncertainty,
               "task: " + std::string(ToString(a.classification)), Stroke("black", 2.0));
-  plot.Legend(legend);
+  // The one-point curves rise from the origin: the top-left corner is theirs to leave free.
+  plot.Legend(legend, io::LegendCorner::kTopLeft);
   return svg.Finish();
 }
 

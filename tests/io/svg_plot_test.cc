@@ -455,6 +455,30 @@ TEST(SvgPlotTest, LegendBoxInTheTopRightWithOneRowPerEntry) {
   EXPECT_LT(lines[0]->DoubleAttribute("y1"), texts[1]->DoubleAttribute("y"));
 }
 
+TEST(SvgPlotTest, LegendGoesToTheCornerAskedFor) {
+  for (LegendCorner corner :
+       {LegendCorner::kTopLeft, LegendCorner::kBottomLeft, LegendCorner::kBottomRight}) {
+    SvgWriter svg(kCanvasWidth, kCanvasHeight);
+    SvgPlot plot(svg, Axis(0, 1), Axis(0, 1), "");
+    plot.Legend({{.label = "enters", .style = {.fill = "#2ca02c"}, .swatch = true}}, corner);
+    const auto document = Parse(svg.Finish());
+    const tinyxml2::XMLElement* box = nullptr;
+    for (const auto* rect : Elements(*document, "rect")) {
+      const char* fill = rect->Attribute("fill");
+      if (fill != nullptr && std::string_view(fill) == "white") box = rect;
+    }
+    ASSERT_NE(box, nullptr);
+    const double centre_x = box->DoubleAttribute("x") + box->DoubleAttribute("width") / 2;
+    const double centre_y = box->DoubleAttribute("y") + box->DoubleAttribute("height") / 2;
+    const bool left = corner != LegendCorner::kBottomRight;
+    const bool top = corner == LegendCorner::kTopLeft;
+    EXPECT_EQ(centre_x < (kPlotLeft + kPlotRight) / 2, left);
+    EXPECT_EQ(centre_y < (kPlotTop + kPlotBottom) / 2, top);
+    EXPECT_GE(box->DoubleAttribute("x"), kPlotLeft);
+    EXPECT_LE(box->DoubleAttribute("y") + box->DoubleAttribute("height"), kPlotBottom);
+  }
+}
+
 TEST(SvgPlotTest, WholeFigureIsWellFormed) {
   SvgWriter svg(kCanvasWidth, kCanvasHeight);
   svg.Title("figure & <title>");
