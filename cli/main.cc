@@ -101,22 +101,16 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
     if (zones->parsed()) return cli::RunZones(zones_options, std::cout);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "finemotion: error: " << e.what() << " (see 'finemotion --help')\n";
+    // --help and --version arrive as "errors" with exit code 0.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "finemotion: error: " << e.what() << " (see 'finemotion "
+              << (zones->parsed() ? "zones " : "") << "--help')\n";
     return cli::kExitBadInput;
-  } catch (const io::InputError& e) {
+  } catch (const std::invalid_argument& e) {  // io::InputError and bad library arguments
     std::cerr << "finemotion: error: " << e.what() << "\n";
     return cli::kExitBadInput;
   } catch (const io::OutputError& e) {
-    std::cerr << "finemotion: error: " << e.what() << "\n";
-    return cli::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
     std::cerr << "finemotion: error: " << e.what() << "\n";
     return cli::kExitBadInput;
   } catch (const std::exception& e) {

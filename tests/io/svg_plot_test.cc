@@ -15,8 +15,13 @@
 #include <utility>
 #include <vector>
 
+#include "tests/support/xml.h"
+
 namespace finemotion::io {
 namespace {
+
+using test_support::Elements;
+using test_support::ParseXml;
 
 // The writer rounds coordinates to 0.001 px, so a parsed coordinate is within half of that
 // of the exact value.
@@ -31,29 +36,6 @@ constexpr double kPlotLeft = SvgPlot::kMarginLeft;
 constexpr double kPlotRight = kCanvasWidth - SvgPlot::kMarginRight;
 constexpr double kPlotTop = SvgPlot::kMarginTop;
 constexpr double kPlotBottom = kCanvasHeight - SvgPlot::kMarginBottom;
-
-std::unique_ptr<tinyxml2::XMLDocument> Parse(const std::string& text) {
-  auto document = std::make_unique<tinyxml2::XMLDocument>();
-  const tinyxml2::XMLError error = document->Parse(text.c_str(), text.size());
-  EXPECT_EQ(error, tinyxml2::XML_SUCCESS) << document->ErrorStr() << "\n" << text;
-  return document;
-}
-
-void CollectElements(const tinyxml2::XMLElement* parent, std::string_view name,
-                     std::vector<const tinyxml2::XMLElement*>& found) {
-  for (const auto* child = parent->FirstChildElement(); child != nullptr;
-       child = child->NextSiblingElement()) {
-    if (name == child->Name()) found.push_back(child);
-    CollectElements(child, name, found);
-  }
-}
-
-std::vector<const tinyxml2::XMLElement*> Elements(const tinyxml2::XMLDocument& document,
-                                                  std::string_view name) {
-  std::vector<const tinyxml2::XMLElement*> found;
-  if (document.RootElement() != nullptr) CollectElements(document.RootElement(), name, found);
-  return found;
-}
 
 std::vector<std::string> Texts(const tinyxml2::XMLDocument& document) {
   std::vector<std::string> texts;
@@ -249,7 +231,7 @@ TEST(SvgPlotTest, PolylineAtDataCornersLandsOnPlotCornersInsideTheClip) {
   SvgWriter svg(kCanvasWidth, kCanvasHeight);
   SvgPlot plot(svg, Axis(0, 60e-6, 1e6), Axis(0, 1), "");
   plot.Polyline({{0, 0}, {60e-6, 1}, {0, 1}, {60e-6, 0}}, {.stroke = "black"});
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
 
   const auto polylines = Elements(*document, "polyline");
   ASSERT_EQ(polylines.size(), 1u);
@@ -272,7 +254,7 @@ TEST(SvgPlotTest, PolygonAndMarkerAreClippedToThePlotArea) {
   // Reaches well outside the axis range; the clip, not the data, keeps it in the frame.
   plot.Polygon({{-1, -1}, {2, 0.5}, {0.5, 2}}, {.fill = "#ff7f0e"});
   plot.Marker(0.25, 0.75, "task", {.stroke = "black"});
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
 
   const auto polygons = Elements(*document, "polygon");
   ASSERT_EQ(polygons.size(), 1u);
@@ -295,7 +277,7 @@ TEST(SvgPlotTest, RectIsCutToTheAxisRange) {
   plot.Rect(-5, 8, 5, 20, {.fill = "green"});  // sticks out left and top
   plot.Rect(11, 0, 12, 1, {.fill = "blue"});   // entirely outside: not drawn
   plot.Rect(3, 3, 3, 5, {.fill = "blue"});     // zero width: not drawn
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
 
   std::vector<const tinyxml2::XMLElement*> drawn;
   for (const auto* rect : Elements(*document, "rect")) {
@@ -325,7 +307,7 @@ TEST(SvgPlotTest, DrawAxesLabelsTicksAndTitles) {
   SvgPlot plot(svg, Axis(0, 60e-6, 1e6, "radial clearance c_r [\u00b5m]"),
                Axis(0, 1, 1, "P(entry) <est> & \"q\""), "Entry zones");
   plot.DrawAxes();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
 
   // Golden list: x ticks every 10 µm shown as plain integers, y every 0.2 without binary
   // noise, then the two axis titles and the figure title, escaped text read back intact.
@@ -364,7 +346,7 @@ TEST(SvgPlotTest, TickLabelsHaveNoSignedZeroOrNoise) {
   SvgWriter svg(kCanvasWidth, kCanvasHeight);
   SvgPlot plot(svg, Axis(-0.3, 0.3), Axis(0, 3e-9, 1e9), "");
   plot.DrawAxes();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   EXPECT_EQ(Texts(*document),
             (std::vector<std::string>{"-0.3", "-0.2", "-0.1", "0", "0.1", "0.2", "0.3", "0", "0.5",
                                       "1", "1.5", "2", "2.5", "3"}));
@@ -375,7 +357,7 @@ TEST(SvgPlotTest, TickLabelsResolveTheStepFarFromZero) {
   SvgWriter svg(kCanvasWidth, kCanvasHeight);
   SvgPlot plot(svg, Axis(1000, 1001), Axis(-1e-3, 0, 1e3), "");
   plot.DrawAxes();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   const std::vector<std::string> texts = Texts(*document);
   ASSERT_GE(texts.size(), 6u);
   EXPECT_EQ(std::vector<std::string>(texts.begin(), texts.begin() + 6),
@@ -391,7 +373,7 @@ TEST(SvgPlotTest, TicksAreNiceInTheShownUnit) {
   SvgWriter svg(kCanvasWidth, kCanvasHeight);
   SvgPlot plot(svg, Axis(0, 1), Axis(0, 0.3, kDegreesPerRadian), "");
   plot.DrawAxes();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   const std::vector<std::string> texts = Texts(*document);
   ASSERT_EQ(texts.size(), 6u + 9u);
   EXPECT_EQ(std::vector<std::string>(texts.begin() + 6, texts.end()),
@@ -413,7 +395,7 @@ TEST(SvgPlotTest, LegendBoxInTheTopRightWithOneRowPerEntry) {
   SvgPlot plot(svg, Axis(0, 1), Axis(0, 1), "");
   plot.Legend({{.label = "enters", .style = {.fill = "#2ca02c"}, .swatch = true},
                {.label = "trace <F_z>", .style = {.stroke = "#1f77b4", .dash = "4 2"}}});
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
 
   const tinyxml2::XMLElement* box = nullptr;
   const tinyxml2::XMLElement* swatch = nullptr;
@@ -461,7 +443,7 @@ TEST(SvgPlotTest, LegendGoesToTheCornerAskedFor) {
     SvgWriter svg(kCanvasWidth, kCanvasHeight);
     SvgPlot plot(svg, Axis(0, 1), Axis(0, 1), "");
     plot.Legend({{.label = "enters", .style = {.fill = "#2ca02c"}, .swatch = true}}, corner);
-    const auto document = Parse(svg.Finish());
+    const auto document = ParseXml(svg.Finish());
     const tinyxml2::XMLElement* box = nullptr;
     for (const auto* rect : Elements(*document, "rect")) {
       const char* fill = rect->Attribute("fill");
@@ -489,7 +471,7 @@ TEST(SvgPlotTest, WholeFigureIsWellFormed) {
   plot.Marker(59e-6, 0.49, "task", {.stroke = "red"});
   plot.DrawAxes();
   plot.Legend({{.label = "enters", .style = {.fill = "#2ca02c"}, .swatch = true}});
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   EXPECT_STREQ(document->RootElement()->Name(), "svg");
   EXPECT_STREQ(document->RootElement()->Attribute("xmlns"), "http://www.w3.org/2000/svg");
 }

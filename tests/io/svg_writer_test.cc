@@ -10,38 +10,17 @@
 #include <string_view>
 #include <vector>
 
+#include "tests/support/xml.h"
+
 namespace finemotion::io {
 namespace {
+
+using test_support::Elements;
+using test_support::ParseXml;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::string_view kSvgNamespace = "http://www.w3.org/2000/svg";
-
-// Parses with tinyxml2, an XML reader independent of the writer; a malformed document fails
-// the calling test.
-std::unique_ptr<tinyxml2::XMLDocument> Parse(const std::string& text) {
-  auto document = std::make_unique<tinyxml2::XMLDocument>();
-  const tinyxml2::XMLError error = document->Parse(text.c_str(), text.size());
-  EXPECT_EQ(error, tinyxml2::XML_SUCCESS) << document->ErrorStr() << "\n" << text;
-  return document;
-}
-
-void CollectElements(const tinyxml2::XMLElement* parent, std::string_view name,
-                     std::vector<const tinyxml2::XMLElement*>& found) {
-  for (const auto* child = parent->FirstChildElement(); child != nullptr;
-       child = child->NextSiblingElement()) {
-    if (name == child->Name()) found.push_back(child);
-    CollectElements(child, name, found);
-  }
-}
-
-// Every element called `name` below the root, in document order.
-std::vector<const tinyxml2::XMLElement*> Elements(const tinyxml2::XMLDocument& document,
-                                                  std::string_view name) {
-  std::vector<const tinyxml2::XMLElement*> found;
-  if (document.RootElement() != nullptr) CollectElements(document.RootElement(), name, found);
-  return found;
-}
 
 std::string AttributeOf(const tinyxml2::XMLElement* element, const char* name) {
   const char* value = element->Attribute(name);
@@ -54,7 +33,7 @@ TEST(SvgWriterTest, DocumentIsStandaloneSvg11) {
   EXPECT_EQ(svg.height(), 480);
   const std::string text = svg.Finish();
   EXPECT_EQ(text.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", 0), 0u);
-  const auto document = Parse(text);
+  const auto document = ParseXml(text);
   const tinyxml2::XMLElement* root = document->RootElement();
   ASSERT_NE(root, nullptr);
   EXPECT_STREQ(root->Name(), "svg");
@@ -66,7 +45,7 @@ TEST(SvgWriterTest, DocumentIsStandaloneSvg11) {
 }
 
 TEST(SvgWriterTest, FractionalCanvasSize) {
-  const auto document = Parse(SvgWriter(100.5, 20.25).Finish());
+  const auto document = ParseXml(SvgWriter(100.5, 20.25).Finish());
   EXPECT_EQ(AttributeOf(document->RootElement(), "viewBox"), "0 0 100.5 20.25");
 }
 
@@ -82,7 +61,7 @@ TEST(SvgWriterTest, EveryElementKindIsWellFormed) {
   svg.Circle(50, 50, 5, style);
   svg.Text(10, 20, "label");
   svg.EndGroup();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   for (const char* name : {"title", "g", "line", "polyline", "polygon", "rect", "circle", "text"}) {
     EXPECT_EQ(Elements(*document, name).size(), 1u) << name;
   }
@@ -107,7 +86,7 @@ TEST(SvgWriterTest, EscapedTextReadsBackExactly) {
   svg.Title("title <&> \"q\"");
   svg.BeginGroup("id with \"quotes\" & <brackets>");
   svg.EndGroup();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
 
   const auto text_elements = Elements(*document, "text");
   ASSERT_EQ(text_elements.size(), texts.size());
@@ -127,7 +106,7 @@ TEST(SvgWriterTest, ControlCharactersKeepTheDocumentWellFormed) {
                        "b\x1f"
                        "c",
                        5));
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   EXPECT_STREQ(Elements(*document, "text").front()->GetText(), "a\uFFFDb\uFFFDc");
 }
 
@@ -135,7 +114,7 @@ TEST(SvgWriterTest, TitleIsTheFirstChildOfTheRoot) {
   SvgWriter svg(100, 100);
   svg.Line(0, 0, 1, 1, {});
   svg.Title("named late");
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   const tinyxml2::XMLElement* first = document->RootElement()->FirstChildElement();
   ASSERT_NE(first, nullptr);
   EXPECT_STREQ(first->Name(), "title");
@@ -147,7 +126,7 @@ TEST(SvgWriterTest, TitleInsideAGroupNamesTheGroup) {
   svg.BeginGroup("g1");
   svg.Title("group name");
   svg.EndGroup();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   const tinyxml2::XMLElement* group = Elements(*document, "g").front();
   ASSERT_NE(group->FirstChildElement("title"), nullptr);
   EXPECT_STREQ(group->FirstChildElement("title")->GetText(), "group name");
@@ -158,7 +137,7 @@ TEST(SvgWriterTest, NumbersAreCompact) {
   svg.Line(0.1234567, 10.0, -0.0001, 2.5, {});
   svg.Line(1e6, -12.3456, 0.0126, 99.9999, {});
   svg.Polyline({{0, 0}, {1.5, 2.0}}, {});
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   const auto lines = Elements(*document, "line");
   EXPECT_EQ(AttributeOf(lines[0], "x1"), "0.123");
   EXPECT_EQ(AttributeOf(lines[0], "y1"), "10");
@@ -180,7 +159,7 @@ TEST(SvgWriterTest, StyleAttributes) {
             .fill_opacity = 0.25,
             .dash = "4 2"});
   svg.Rect(0, 0, 10, 10, {.fill = "blue"});
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   const auto rects = Elements(*document, "rect");
   EXPECT_EQ(AttributeOf(rects[0], "stroke"), "black");
   EXPECT_EQ(AttributeOf(rects[0], "stroke-width"), "2");
@@ -198,7 +177,7 @@ TEST(SvgWriterTest, TextAttributes) {
   SvgWriter svg(100, 100);
   svg.Text(10, 20, "rotated", {.size = 13, .anchor = "middle", .rotate_deg = -90});
   svg.Text(5, 6, "bold", {.fill = "#333333", .bold = true});
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   const auto texts = Elements(*document, "text");
   EXPECT_EQ(AttributeOf(texts[0], "font-family"), "sans-serif");
   EXPECT_EQ(AttributeOf(texts[0], "font-size"), "13");
@@ -219,7 +198,7 @@ TEST(SvgWriterTest, ClipGroupsReferenceTheirRectangles) {
   svg.BeginClipGroup(first);
   svg.Circle(1, 2, 3, {});
   svg.EndGroup();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
 
   const tinyxml2::XMLElement* clip = nullptr;
   for (const auto* element : Elements(*document, "clipPath")) {
@@ -246,7 +225,7 @@ TEST(SvgWriterTest, UnbalancedGroupsAreAnInternalError) {
   svg.EndGroup();
   EXPECT_THROW(svg.Finish(), std::logic_error);
   svg.EndGroup();
-  const auto document = Parse(svg.Finish());
+  const auto document = ParseXml(svg.Finish());
   EXPECT_EQ(Elements(*document, "g").size(), 2u);
 }
 
