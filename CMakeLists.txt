@@ -29,6 +29,7 @@ include(cmake/FinemotionDependencies.cmake)
 # link dependencies enforce the layering of docs/DESIGN (nothing links upward).
 add_subdirectory(geometry)
 add_subdirectory(io)
+add_subdirectory(contact)
 add_subdirectory(planner)
 add_subdirectory(cli)
 

@@ -1,3 +1,4 @@
-add_executable(finemotion_bench zone_map_bench.cc)
-target_link_libraries(finemotion_bench PRIVATE finemotion::planner benchmark::benchmark
-                      finemotion_compile_options)
+# One binary, finemotion_bench: every benchmark with its baseline in the same run.
+add_executable(finemotion_bench bench_main.cc zone_map_bench.cc)
+target_link_libraries(finemotion_bench PRIVATE finemotion::planner
+                      benchmark::benchmark finemotion_compile_options)

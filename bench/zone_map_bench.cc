@@ -80,5 +80,3 @@ void BM_ZoneMapPerCell(benchmark::State& state) {
 BENCHMARK(BM_ZoneMapPerCell)->Arg(100)->Arg(400);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli/contact_command.h"
 #include "cli/exit_codes.h"
 #include "cli/zones_command.h"
 #include "io/atomic_file.h"
@@ -84,6 +85,64 @@ CLI::App* AddZones(CLI::App& app, cli::ZonesOptions& options) {
   return zones;
 }
 
+constexpr const char* kContactFooter = R"(
+Frames (docs/notation.md): the hole frame H has its origin at the centre of the mouth, its
+axis (y in 2D, z in 3D) pointing out of the hole; the peg frame P has its origin at the
+centre of the peg's bottom face, its axis along the peg away from the tip. A planar pose is
+"x y theta" (theta counter-clockwise from H to P); a 3D pose is "x y z roll pitch yaw"
+with R = Rz(yaw) Ry(pitch) Rx(roll). Values may carry units; plain numbers are SI.
+
+What it reports (docs/contact.md): every contact within the margin (point on the hole
+part, normal from the hole part into the peg, gap, the features that meet), the contact
+state, and for planar tasks the ccw and cw rotation zones: where the reference point O
+must be for every reaction in the friction cones to turn the peg that way.
+
+Examples:
+  finemotion contact data/tasks/planar_peg_in_hole.yaml --pose "0.0054 mm, -20 mm, 0.06 deg"
+  finemotion contact data/tasks/planar_peg_in_hole.yaml --pose "0 -30mm 0" --json
+  finemotion contact T.yaml --pose "0.01 mm -5 mm 1 deg" --margin 1um --svg contact.svg
+Exit codes: 0 done; 2 bad input or usage (one line says why); 3 internal error.)";
+
+CLI::App* AddContact(CLI::App& app, cli::ContactOptions& options) {
+  CLI::App* contact = app.add_subcommand(
+      "contact",
+      "Contacts at one pose of the peg: points, normals, gaps, features, the contact state, "
+      "friction cones and (planar) the cw/ccw rotation zones of the paper's Fig. 4.");
+  contact->add_option("TASK", options.task_path, "task file (YAML, finemotion: 1)")
+      ->required()
+      ->type_name("TASK.yaml");
+  contact
+      ->add_option("--pose", options.pose,
+                   "pose of the peg in the hole frame: \"x y theta\" (2D) or \"x y z roll "
+                   "pitch yaw\" (3D)")
+      ->required()
+      ->type_name("POSE");
+  contact
+      ->add_option("--margin", options.margin,
+                   "report contacts with a gap below this length (default 1 nm)")
+      ->type_name("LENGTH");
+  contact
+      ->add_option("--applied-force", options.applied_force,
+                   "force the robot applies, \"fx fy\" in N (planar): adds the "
+                   "less conservative force-balance zones")
+      ->type_name("FORCE");
+  contact
+      ->add_option("--axis", options.axis,
+                   "moment axis of the 3D zones, \"ax ay az\" in the hole frame (default: "
+                   "the axis that undoes the peg's tilt)")
+      ->type_name("AXIS");
+  contact->add_flag("--json", options.json, "print one JSON object (finemotion.contact/1)");
+  contact
+      ->add_option("-o,--output", options.output_path, "write the report to FILE instead of stdout")
+      ->type_name("FILE");
+  contact
+      ->add_option("--svg", options.svg_path,
+                   "draw hole, peg, contacts, cones and zones to FILE (planar tasks)")
+      ->type_name("FILE");
+  contact->footer(kContactFooter);
+  return contact;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -97,15 +156,21 @@ int main(int argc, char** argv) {
   app.footer("Run 'finemotion <command> --help' for a command's options and examples.");
   cli::ZonesOptions zones_options;
   const CLI::App* zones = AddZones(app, zones_options);
+  cli::ContactOptions contact_options;
+  const CLI::App* contact = AddContact(app, contact_options);
 
   try {
     app.parse(argc, argv);
     if (zones->parsed()) return cli::RunZones(zones_options, std::cout);
+    if (contact->parsed()) return cli::RunContact(contact_options, std::cout);
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as "errors" with exit code 0.
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "finemotion: error: " << e.what() << " (see 'finemotion "
-              << (zones->parsed() ? "zones " : "") << "--help')\n";
+              << (zones->parsed()     ? "zones "
+                  : contact->parsed() ? "contact "
+                                      : "")
+              << "--help')\n";
     return cli::kExitBadInput;
   } catch (const std::invalid_argument& e) {  // io::InputError and bad library arguments
     std::cerr << "finemotion: error: " << e.what() << "\n";

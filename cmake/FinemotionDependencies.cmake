@@ -2,6 +2,11 @@
 # docs/dependencies.md for why each is here). Eigen must come before CGAL when CGAL
 # arrives: CGAL prepends a FindEigen3 module that defines no Eigen3::Eigen.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# CGAL is header-only and brings GMP, MPFR, Boost and -frounding-math; only the few .cc files
+# that include it link CGAL::CGAL (each costs 20-40 s and 1.5 GB to compile).
+# The sanitizer build is Debug on purpose: CGAL's notice about it is not for us.
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL 5.5 REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)

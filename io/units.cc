@@ -180,4 +180,37 @@ double ParseQuantity(std::string_view text, Quantity quantity) {
   return si + 0.0;
 }
 
+std::vector<std::string> SplitQuantityList(std::string_view text) {
+  std::vector<std::string> items;
+  std::string word;
+  // Non-finite spellings count as numbers, so that ParseQuantity rejects them as such.
+  const auto starts_number = [](const std::string& w) {
+    const char c = w.front();
+    std::string lower;
+    for (char ch : w) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' ||
+           lower.rfind("nan", 0) == 0 || lower.rfind("inf", 0) == 0;
+  };
+  const auto flush = [&]() {
+    if (word.empty()) return;
+    if (starts_number(word)) {
+      items.push_back(word);
+    } else if (items.empty()) {
+      throw std::invalid_argument("'" + word + "' is a unit with no number before it");
+    } else {
+      items.back() += " " + word;
+    }
+    word.clear();
+  };
+  for (const char c : text) {
+    if (c == ',' || c == ' ' || c == '\t') {
+      flush();
+    } else {
+      word += c;
+    }
+  }
+  flush();
+  return items;
+}
+
 }  // namespace finemotion::io

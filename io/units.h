@@ -4,6 +4,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace finemotion::io {
 
@@ -21,5 +22,12 @@ std::string_view SiUnit(Quantity quantity);
 // unit, unit of the wrong quantity, non-finite value), without file context: the caller adds
 // that.
 double ParseQuantity(std::string_view text, Quantity quantity);
+
+// Splits a list of quantities as a user types it on a command line — "0.1 mm -5 mm 1 deg",
+// "1e-4, -5e-3, 0.017", "0.1mm,-5mm,1deg" — into one text per value, each ready for
+// ParseQuantity: items are separated by commas or white space, and a word that does not
+// start like a number is the unit of the number before it. Throws std::invalid_argument for
+// a unit with no number before it.
+std::vector<std::string> SplitQuantityList(std::string_view text);
 
 }  // namespace finemotion::io

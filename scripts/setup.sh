@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake            # compiler, CMake >= 3.25, CTest
   libeigen3-dev                    # Eigen 3.4: poses, small matrices
+  libcgal-dev                      # exact convex regions (rotation zones)
   libyaml-cpp-dev                  # task files
   nlohmann-json3-dev               # JSON reports and plans
   libcli11-dev                     # the command line

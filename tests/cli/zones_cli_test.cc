@@ -15,6 +15,7 @@
 #include <string>
 
 #include "io/task_loader.h"
+#include "tests/cli/cli_fixture.h"
 
 namespace {
 
@@ -25,52 +26,10 @@ using finemotion::io::Task;
 // The acceptance bar for reported values against PHYSICS.md.
 constexpr double kRelTol = 1e-9;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = finemotion::test_support::CliResult;
+using finemotion::test_support::ReadFile;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-class ZonesCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ =
-        fs::temp_directory_path() /
-        ("fm_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-         "_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // Runs finemotion with `args` (already shell-quoted where needed) from the source folder.
-  Result Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string command = "cd '" FINEMOTION_SOURCE_DIR "' && '" FINEMOTION_BIN "' " + args +
-                                " > '" + out.string() + "' 2> '" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    Result r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadFile(out);
-    r.err = ReadFile(err);
-    return r;
-  }
-
-  fs::path WriteTask(const std::string& name, const std::string& yaml) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << yaml;
-    return path;
-  }
-
-  fs::path dir_;
-};
+class ZonesCli : public finemotion::test_support::CliTest {};
 
 void ExpectRel(double actual, double expected, const char* what) {
   EXPECT_NEAR(actual, expected, kRelTol * std::abs(expected)) << what;

@@ -1,3 +1,3 @@
 finemotion_add_test(geometry_test
-  SOURCES parts_test.cc
+  SOURCES convex_region_test.cc parts_test.cc
   DEPS finemotion::geometry)

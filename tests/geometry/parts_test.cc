@@ -3,10 +3,10 @@
 
 #include "geometry/parts.h"
 
+#include <gtest/gtest.h>
+
 #include <stdexcept>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "geometry/demand.h"
 

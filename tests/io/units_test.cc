@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace finemotion::io {
 namespace {
@@ -182,6 +184,22 @@ TEST(QuantityTest, SiUnitParsesAsOne) {
     SCOPED_TRACE(std::string(ToString(q)));
     EXPECT_EQ(ParseQuantity("1 " + std::string(SiUnit(q)), q), 1.0);
   }
+}
+
+TEST(SplitQuantityListTest, UnitsAttachToTheirNumbers) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(SplitQuantityList("0.1 mm -5 mm 1 deg"), (V{"0.1 mm", "-5 mm", "1 deg"}));
+  EXPECT_EQ(SplitQuantityList("1e-4, -5e-3,0.017"), (V{"1e-4", "-5e-3", "0.017"}));
+  EXPECT_EQ(SplitQuantityList("0.1mm,-5mm,1deg"), (V{"0.1mm", "-5mm", "1deg"}));
+  EXPECT_EQ(SplitQuantityList("  .5 N m "), (V{".5 N m"}));
+  EXPECT_TRUE(SplitQuantityList("").empty());
+  EXPECT_THROW(SplitQuantityList("mm 5"), std::invalid_argument);
+  // Non-finite values are numbers here, for ParseQuantity to reject as such.
+  EXPECT_EQ(SplitQuantityList("nan 0 Inf"), (V{"nan", "0", "Inf"}));
+  // The items parse as the quantities they are.
+  const V items = SplitQuantityList("20 um, 0.5 deg");
+  EXPECT_DOUBLE_EQ(ParseQuantity(items[0], Quantity::kLength), 20e-6);
+  EXPECT_DOUBLE_EQ(ParseQuantity(items[1], Quantity::kAngle), 0.5 * std::numbers::pi / 180);
 }
 
 }  // namespace

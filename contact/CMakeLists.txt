@@ -1,0 +1,11 @@
+finemotion_add_library(contact
+  SOURCES
+    analytic_contact.cc
+    contact_report.cc
+    contact_state.cc
+    cylinder_contact.cc
+    friction_cone.cc
+    partitioning.cc
+    planar_contact.cc
+    rotation_zone.cc
+  PUBLIC_DEPS finemotion::geometry finemotion::io Eigen3::Eigen)
