@@ -9,6 +9,8 @@ if(FINEMOTION_SANITIZE)
   set(_fm_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(finemotion_compile_options INTERFACE ${_fm_san})
   target_link_options(finemotion_compile_options INTERFACE ${_fm_san})
+  # Statistical tests take a tenth of their samples here (tests/support/sample_scale.h).
+  target_compile_definitions(finemotion_compile_options INTERFACE FINEMOTION_SANITIZED_BUILD=1)
 endif()
 
 # finemotion_add_library(<folder> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])

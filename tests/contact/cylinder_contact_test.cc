@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "contact/analytic_contact.h"
+#include "tests/support/sample_scale.h"
 
 namespace finemotion::contact {
 namespace {
@@ -1024,7 +1025,7 @@ TEST(RoundHoleBruteForce, TwoPointPoses) {
   std::uniform_real_distribution<double> unit(0, 1);
   constexpr double kMargin = 2e-6;
   int compared = 0;
-  for (int i = 0; i < 120; ++i) {
+  for (int i = 0; i < test_support::Samples(120); ++i) {
     const double r = 10e-3;
     const double clearance = 1e-6 * std::pow(50.0, unit(rng));  // 1 um .. 50 um
     const bool chamfer = i % 3 == 2;
@@ -1045,7 +1046,7 @@ TEST(RoundHoleBruteForce, TwoPointPoses) {
     CompareWithBruteForce(parts, X, kMargin, &compared);
     if (HasFatalFailure() || HasNonfatalFailure()) return;
   }
-  EXPECT_EQ(compared, 120);
+  EXPECT_EQ(compared, test_support::Samples(120));
 }
 
 // Tilted beyond the entry angle acos(r / R), the bottom rim can only dip into the mouth. Its
@@ -1059,7 +1060,7 @@ TEST(RoundHoleBruteForce, PosesTiltedBeyondTheEntryAngle) {
   std::uniform_real_distribution<double> unit(0, 1);
   constexpr double kMargin = 2e-6;
   int compared = 0;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < test_support::Samples(40); ++i) {
     const double r = 10e-3, clearance = 1e-6 * std::pow(50.0, unit(rng));
     const Parts parts = MakeParts(r, 60e-3, r + clearance, 30e-3);
     const double R = parts.hole.radius;
@@ -1071,7 +1072,7 @@ TEST(RoundHoleBruteForce, PosesTiltedBeyondTheEntryAngle) {
     CompareWithBruteForce(parts, X, kMargin, &compared);
     if (HasFatalFailure() || HasNonfatalFailure()) return;
   }
-  EXPECT_EQ(compared, 40);
+  EXPECT_EQ(compared, test_support::Samples(40));
 }
 
 // Random poses near contact, in five families (cycled): (0) any tilt up to 90 deg, anywhere
@@ -1087,7 +1088,7 @@ TEST(RoundHoleBruteForce, RandomNearContactPoses) {
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> unit(0, 1);
   constexpr double kMargin = 5e-6;
-  constexpr int kPoses = 300;
+  constexpr int kPoses = test_support::Samples(300);
   int compared = 0;
   for (int i = 0; i < kPoses; ++i) {
     const int family = i % 5;

@@ -12,6 +12,7 @@
 
 #include "contact/analytic_contact.h"
 #include "geometry/pose.h"
+#include "tests/support/sample_scale.h"
 
 namespace finemotion::contact {
 namespace {
@@ -76,7 +77,7 @@ std::vector<Eigen::Vector3d> RandomReactions(const std::vector<FrictionCone>& co
 TEST(RotationZones, SoundAndTightOnRandomTwoPointConfigurations) {
   std::mt19937_64 rng(20261213);
   int zones_tested = 0;
-  for (int trial = 0; trial < 1000; ++trial) {
+  for (int trial = 0; trial < test_support::Samples(1000); ++trial) {
     const Config config = RandomTwoPoint(rng);
     ASSERT_EQ(config.contacts.size(), 2u) << "trial " << trial;
     const double B = 4 * config.R;
@@ -115,7 +116,7 @@ TEST(RotationZones, SoundAndTightOnRandomTwoPointConfigurations) {
       }
     }
   }
-  EXPECT_GT(zones_tested, 500);
+  EXPECT_GT(zones_tested, test_support::Samples(500));
 }
 
 // The paper's Fig. 4 geometry: a peg tilted counter-clockwise by 1 deg, 20 mm deep.
@@ -178,7 +179,7 @@ TEST(ForceBalanceZones, SoundOnBalancedReactionsAndLessConservative) {
   std::uniform_real_distribution<double> w(0, 2);
   const Eigen::Vector2d push(0, -1);  // 1 N straight down the hole
   int checked = 0;
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < test_support::Samples(300); ++trial) {
     const Config config = RandomTwoPoint(rng);
     const double B = 4 * config.R;
     const geometry::Box2 box{Eigen::Vector2d(-B, -B), Eigen::Vector2d(B, B)};
@@ -226,7 +227,7 @@ TEST(ForceBalanceZones, SoundOnBalancedReactionsAndLessConservative) {
       }
     }
   }
-  EXPECT_GT(checked, 1000);
+  EXPECT_GT(checked, test_support::Samples(1000));
 }
 
 TEST(ForceBalanceZones, AWedgedPegHasNoZoneAndAnUnbalancedForceIsSaid) {
@@ -277,7 +278,7 @@ TEST(SpatialRotationZones, SoundAndTightOnRandomThreePointConfigurations) {
   std::uniform_real_distribution<double> w(0, 1), mu_of(0.05, 0.6), tu_of(0, 1 * kDeg);
   const geometry::Box3 box{Eigen::Vector3d(-0.05, -0.05, -0.05), Eigen::Vector3d(0.05, 0.05, 0.05)};
   int zones_tested = 0;
-  for (int trial = 0; trial < 1000; ++trial) {
+  for (int trial = 0; trial < test_support::Samples(1000); ++trial) {
     const std::vector<ContactPoint> contacts = RandomThreePoint(rng);
     const Eigen::Vector3d axis =
         Eigen::Vector3d(w(rng) - 0.5, w(rng) - 0.5, 0.2 * (w(rng) - 0.5)).normalized();
@@ -346,7 +347,7 @@ TEST(SpatialRotationZones, SoundAndTightOnRandomThreePointConfigurations) {
       }
     }
   }
-  EXPECT_GT(zones_tested, 300);
+  EXPECT_GT(zones_tested, test_support::Samples(300));
 }
 
 }  // namespace
