@@ -7,6 +7,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # The sanitizer build is Debug on purpose: CGAL's notice about it is not for us.
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL 5.5 REQUIRED)
+# libccd's config calls itself 2.0 although Debian ships 2.1: ask for no version.
+find_package(ccd REQUIRED CONFIG)
+find_package(fcl 0.7 REQUIRED CONFIG)
 find_package(yaml-cpp 0.7 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)

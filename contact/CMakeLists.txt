@@ -4,8 +4,12 @@ finemotion_add_library(contact
     contact_report.cc
     contact_state.cc
     cylinder_contact.cc
+    fcl_contact.cc
     friction_cone.cc
     partitioning.cc
     planar_contact.cc
     rotation_zone.cc
-  PUBLIC_DEPS finemotion::geometry finemotion::io Eigen3::Eigen)
+    stl_mesh.cc
+    tessellation.cc
+  PUBLIC_DEPS finemotion::geometry finemotion::io Eigen3::Eigen
+  PRIVATE_DEPS fcl ccd)

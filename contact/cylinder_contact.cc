@@ -730,11 +730,13 @@ bool OnPegPiece(const PegModel& peg, PegPiece piece, const PegLocal& l) {
     case PegPiece::kSide: return l.h >= -tol && l.h <= L + tol && l.rho_a >= r - tol;
     case PegPiece::kBottomFace: return l.h <= tol && l.rho_a <= r + tol;
     case PegPiece::kTopFace: return l.h >= L - tol && l.rho_a <= r + tol;
-    // No slack for the rims: a minimum of the distance to a rim circle found just across
-    // the boundary is not a minimum of the distance to the solid (the side or face beyond is
-    // nearer), and a true minimum on the boundary is the side's or the face's as well.
-    case PegPiece::kBottomRim: return l.h <= 0 && l.rho_a >= r;
-    case PegPiece::kTopRim: return l.h >= L && l.rho_a >= r;
+    // No slack on the rims' regions: a minimum of the distance to a rim circle found just
+    // across the boundary is not a minimum of the distance to the solid (the side or face
+    // beyond is nearer), and a true minimum on the boundary is the side's or the face's as
+    // well. But an edge point on the rim itself (to the slack) touches it, whichever side of
+    // the boundary rounding puts it: the moment the circles cross, a time-stepper's gap of 0.
+    case PegPiece::kBottomRim: return (l.h <= 0 && l.rho_a >= r) || Hypot(l.rho_a - r, l.h) <= tol;
+    case PegPiece::kTopRim: return (l.h >= L && l.rho_a >= r) || Hypot(l.rho_a - r, l.h - L) <= tol;
   }
   return false;
 }
@@ -762,15 +764,18 @@ void TryEdgeCandidate(const Query& query, const EdgeCircle& edge, PegPiece piece
   const Vector3d e = EdgePoint(edge, beta);
   const PegLocal l = Localize(peg, e);
   if (IsInsidePeg(peg, l) && piece != PegPiece::kBottomRim && piece != PegPiece::kTopRim) {
-    // Inside the peg: out through this piece if it is the nearest way, else through the
-    // nearest if that is at least half as deep (as for the rims against the hole faces).
+    // Inside the peg: out through this piece if it is the nearest way (within rounding), else
+    // through the nearest one. The peg is convex, so every point inside it is a penetration
+    // and its nearest way out is exact (unlike a point inside the hole part, whose candidate
+    // may come from a face far off: AddRimFaceContact). An edge cutting through the peg's
+    // corner at a shallow angle has no minimum of any one piece inside that piece's region:
+    // it is reported this way, from the candidates of the others.
     const double side = peg.radius - l.rho_a, bottom = l.h, top = peg.length - l.h;
     const double depth = std::min({side, bottom, top});
     const double own = piece == PegPiece::kSide         ? side
                        : piece == PegPiece::kBottomFace ? bottom
                                                         : top;
     if (own > depth + kBoundaryTolerance) {
-      if (own > kNearEdgeRatio * depth) return;
       piece = depth == side     ? PegPiece::kSide
               : depth == bottom ? PegPiece::kBottomFace
                                 : PegPiece::kTopFace;

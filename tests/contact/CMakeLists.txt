@@ -2,6 +2,7 @@ finemotion_add_test(contact_test
   SOURCES
     contact_state_test.cc
     cylinder_contact_test.cc
+    fcl_contact_test.cc
     friction_cone_test.cc
     partitioning_test.cc
     planar_contact_test.cc

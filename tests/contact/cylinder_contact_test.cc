@@ -47,8 +47,20 @@ constexpr double kPointTol = 1e-9;
 // not be reported: the library's boundary slack is 1e-12 m, and the brute force locates a
 // minimum to ~1e-10 m along a flat gap function.
 constexpr double kBand = 1e-10;
+// The library's slack on feature boundaries (kBoundaryTolerance in cylinder_contact.cc).
+constexpr double kBoundarySlack = 1e-12;
 // Rounding of the brute force's long double gaps: 1e-2 m coordinates * 1.1e-19 (x10).
 constexpr double kBruteNoise = 1e-20;
+// An edge-against-rim normal is the direction of the separation d between the two circles:
+// perpendicular to both to 1e-9 rad where the circles are apart, and to the rounding of d's
+// parts (1e-2 m coordinates, ~1e-17 m) over |d| where they nearly touch.
+constexpr double kPerpendicularTol = 1e-9;
+constexpr double kCoordinateRounding = 1e-17;
+// The cosine of the angle between two ring points, from 1e-2 m vectors of 1e-18 m rounding.
+constexpr double kCosineTol = 1e-12;
+// A pair whose gap varies by less than this along a turn is a face or a ring, where every
+// point is a minimum: the brute force leaves such poses to the closed-form tests.
+constexpr double kBruteFlat = 1e-12;
 // Brute-force resolution: 20000 samples per turn separate minima 3e-4 rad apart.
 constexpr int kBruteSamples = 20000;
 
@@ -201,8 +213,9 @@ void CheckContactGeometry(const Parts& parts, const Eigen::Isometry3d& X_HP, dou
         // Edge against rim: the normal is the two circles' common perpendicular.
         const Vector3d t_edge(-p.y() / rho, p.x() / rho, 0);
         const Vector3d t_rim = X_HP.linear() * Vector3d(-radial_P.y(), radial_P.x(), 0);
-        EXPECT_LE(std::abs(c.nhat_H.dot(t_edge)), 1e-9);
-        EXPECT_LE(std::abs(c.nhat_H.dot(t_rim)), 1e-9);
+        const double tol = kPerpendicularTol + kCoordinateRounding / std::abs(c.gap);
+        EXPECT_LE(std::abs(c.nhat_H.dot(t_edge)), tol);
+        EXPECT_LE(std::abs(c.nhat_H.dot(t_rim)), tol);
       }
     } else if (c.peg_feature == "peg.side") {
       EXPECT_NEAR(rho_a, r, kSurfaceTol);
@@ -340,7 +353,7 @@ TEST(RoundHoleClosedForm, UprightPegOnTheBottomIsAFace) {
     // Spread around the rim: 120 deg apart.
     const Vector3d d0 = face[0]->p_HC - Vector3d(c.x(), c.y(), -depth);
     const Vector3d d1 = face[1]->p_HC - Vector3d(c.x(), c.y(), -depth);
-    EXPECT_NEAR(d0.dot(d1) / (r * r), -0.5, 1e-9);
+    EXPECT_NEAR(d0.dot(d1) / (r * r), -0.5, kCosineTol);
   }
 }
 
@@ -454,7 +467,7 @@ TEST(RoundHoleDegenerate, CentredUprightPegIsARingOnTheWallAndTheEdge) {
       EXPECT_NEAR(p->gap, R - r, kGapTol);
       EXPECT_NEAR(p->p_HC.head<2>().norm(), R, kPointTol);
     }
-    EXPECT_NEAR(ring[0]->p_HC.head<2>().dot(ring[1]->p_HC.head<2>()) / (R * R), -0.5, 1e-9);
+    EXPECT_NEAR(ring[0]->p_HC.head<2>().dot(ring[1]->p_HC.head<2>()) / (R * R), -0.5, kCosineTol);
   }
   EXPECT_EQ(contacts.size(), 6u);
 }
@@ -710,8 +723,6 @@ class Oracle {
         drop_(Drop(parts.hole)),
         Rt_(parts.hole.radius + parts.hole.chamfer),
         chamfered_(parts.hole.chamfer > 0),
-        sa_(std::sin(LD(parts.hole.chamfer_angle))),
-        ca_(std::cos(LD(parts.hole.chamfer_angle))),
         rot_(X_HP.linear().cast<LD>()),
         t_(X_HP.translation().cast<LD>()) {}
 
@@ -779,6 +790,15 @@ class Oracle {
   // An edge crossing the peg near a rim, reported as the two circles' closest approach with
   // a negative gap: the edge point is inside the peg, at minus the gap from the rim, and that
   // distance is a local minimum along the edge.
+  // An edge point on a rim to within the library's boundary slack: a touching contact, which
+  // the library keeps on either side of the boundaries around the rim (rounding decides the
+  // side), so that a contact at gap 0 cannot blink out.
+  bool IsTouchingRim(const ContactPoint& c) const {
+    if (!c.normal_on_peg || c.peg_feature.rfind("peg.rim", 0) != 0) return false;
+    const LD d = ToRim(c.p_HC.cast<LD>(), c.peg_feature == "peg.rim.top");
+    return d <= kBoundarySlack && std::abs(std::abs(LD(c.gap)) - d) <= kGapTol;
+  }
+
   bool IsCrossingRim(const ContactPoint& c) const {
     if (!c.normal_on_peg || c.peg_feature.rfind("peg.rim", 0) != 0) return false;
     const bool top = c.peg_feature == "peg.rim.top";
@@ -934,7 +954,7 @@ class Oracle {
     for (int i = 0; i < kBruteSamples; ++i) g[i] = gap(table[i].first, table[i].second);
     const auto [lo, hi] = std::minmax_element(g.begin(), g.end());
     if (*lo >= margin + kBand) return true;
-    if (*hi - *lo < 1e-12) return false;  // flat: not for the brute force
+    if (*hi - *lo < kBruteFlat) return false;  // a face or a ring: not for the brute force
     for (int i = 0; i < kBruteSamples; ++i) {
       const LD prev = g[(i + kBruteSamples - 1) % kBruteSamples];
       const LD next = g[(i + 1) % kBruteSamples];
@@ -974,7 +994,6 @@ class Oracle {
 
   LD r_, L_, R_, depth_, drop_, Rt_;
   bool chamfered_;
-  LD sa_, ca_;
   Matrix3L rot_;
   Vector3L t_;
 };
@@ -1011,10 +1030,73 @@ void CompareWithBruteForce(const Parts& parts, const Eigen::Isometry3d& X_HP, do
     // (pushed out toward the corner circle) or an edge crossing the peg near a rim.
     const bool hit = std::any_of(brute.begin(), brute.end(),
                                  [&](const BruteContact& b) { return matches(c, b); });
-    EXPECT_TRUE(hit || (c.gap < 0 && (oracle.IsNearestWayOut(c) || oracle.IsCrossingRim(c))))
+    EXPECT_TRUE(hit || (c.gap < 0 && (oracle.IsNearestWayOut(c) || oracle.IsCrossingRim(c))) ||
+                oracle.IsTouchingRim(c))
         << "not a minimum: " << Describe({c});
   }
   ++*compared;
+}
+
+// A nearly level peg off the axis, its bottom rim crossing the mouth edge at two points,
+// sunk through the moment the rim touches the edge: the two edge-against-rim contacts carry
+// on through zero (no pose in between without them), and past zero each is the two circles'
+// closest approach with the edge point inside the peg (the oracle's distances, long double).
+TEST(RoundHoleBruteForce, EdgeAgainstRimCarriesOnThroughZero) {
+  const Parts& parts = kSharp;
+  const auto pose = [](double z) { return PegPose(Vector3d(8e-3, 1e-3, z), 3e-3, 0.4, 1.1); };
+  const auto rim_gaps = [&](double z) {
+    std::vector<double> gaps;
+    for (const ContactPoint& c : FindChecked(parts, pose(z), 1e-3)) {
+      if (c.hole_feature == "hole.edge.mouth" && c.peg_feature == "peg.rim.bottom") {
+        gaps.push_back(c.gap);
+      }
+    }
+    return gaps;
+  };
+  // The touching height, by bisection on the smaller of the two gaps.
+  double hi = 1e-3, lo = -1e-3;
+  ASSERT_EQ(rim_gaps(hi).size(), 2u);
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    const std::vector<double> g = rim_gaps(mid);
+    ASSERT_EQ(g.size(), 2u) << "an edge-against-rim contact vanished at z = " << mid;
+    (std::min(g[0], g[1]) > 0 ? hi : lo) = mid;
+  }
+  for (const double dz : {1e-9, -1e-9, -1e-7, -1e-5}) {
+    const Eigen::Isometry3d X = pose(hi + dz);
+    const Oracle oracle(parts, X);
+    int crossing = 0;
+    for (const ContactPoint& c : FindChecked(parts, X, 1e-3)) {
+      if (c.hole_feature != "hole.edge.mouth" || c.peg_feature != "peg.rim.bottom") continue;
+      ++crossing;
+      if (c.gap < 0) {
+        EXPECT_TRUE(oracle.IsCrossingRim(c)) << Describe({c});
+      }
+    }
+    EXPECT_EQ(crossing, 2) << "dz " << dz;
+  }
+}
+
+// A 5 mm thick disc of radius 10 mm leaning at 80 deg across the mouth, sunk until the mouth
+// edge cuts about 0.3 mm into the corner between its bottom face and its side, at a shallow
+// angle: inside the peg, no piece of it has its own minimum there (found by a soak run of
+// RandomNearContactPoses). The cut is still reported, pushed out the nearest way, at the true
+// depth of its edge point (the oracle's signed distance to the solid peg, long double).
+TEST(RoundHoleBruteForce, EdgeCuttingThePegCornerIsReported) {
+  const Parts parts = MakeParts(10e-3, 5e-3, 0.010001064164286479, 20e-3);
+  const double rho = 0.0080764765914247486, phi = 3.4454548466510975;
+  const Eigen::Isometry3d X = PegPose(Vector3d(rho * std::cos(phi), rho * std::sin(phi), 0.0095),
+                                      1.3915493161286425, 0.16638308562006199, 2.690805028552516);
+  const Oracle oracle(parts, X);
+  const auto contacts = FindChecked(parts, X, 1e-9);
+  SCOPED_TRACE(Describe(contacts));
+  double deepest = 0;
+  for (const ContactPoint& c : contacts) {
+    EXPECT_EQ(c.hole_feature, "hole.edge.mouth");
+    EXPECT_TRUE(oracle.IsNearestWayOut(c) || oracle.IsCrossingRim(c));
+    deepest = std::min(deepest, c.gap);
+  }
+  EXPECT_LT(deepest, -1e-4);
 }
 
 // Two-point poses of PHYSICS.md §8: tilt theta, bottom rim on the +x wall at depth l below the
@@ -1075,23 +1157,23 @@ TEST(RoundHoleBruteForce, PosesTiltedBeyondTheEntryAngle) {
   EXPECT_EQ(compared, test_support::Samples(40));
 }
 
-// Random poses near contact, in five families (cycled): (0) any tilt up to 90 deg, anywhere
+// Random poses near contact, in six families (cycled): (0) any tilt up to 90 deg, anywhere
 // around the mouth; (1) nearly upright, offset over the chamfer face; (2) short and nearly
 // upright, inside the clearance, down to the bottom; (3) short and lying (60..90 deg) across
 // the mouth, so that either rim and the side can land; (4) upside down (tilt 90..180 deg), top
-// face first. Holes with and without chamfer, clearances 1..50 um. Each peg is lowered from
-// above the block until its smallest gap first reaches a random fraction of the margin (steps
-// of 0.5 mm, then bisection): it lands on the top surface, the chamfer, an edge or the bottom,
-// or wedges in the bore. While nothing penetrates, the smallest gap is the distance between
-// the parts, which is continuous, so the landing is a first contact.
+// face first; (5) nearly level and off the axis, straddling the mouth, its rim crossing the
+// edge circles (two edge-against-rim contacts at once). Holes with and without chamfer,
+// clearances 1..50 um. Each peg is lowered from above the block until its smallest gap first
+// reaches a random fraction of the margin: it lands on the top surface, the chamfer, an edge or the
+// bottom, or wedges in the bore.
 TEST(RoundHoleBruteForce, RandomNearContactPoses) {
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> unit(0, 1);
   constexpr double kMargin = 5e-6;
-  constexpr int kPoses = test_support::Samples(300);
+  constexpr int kPoses = test_support::Samples(360);
   int compared = 0;
   for (int i = 0; i < kPoses; ++i) {
-    const int family = i % 5;
+    const int family = i % 6;
     const double r = 10e-3, clearance = 1e-6 * std::pow(50.0, unit(rng));
     const bool chamfer = family == 1 || i % 2 == 1;
     const bool short_peg = family == 2 || family == 3 || (family == 0 && i % 3 == 0);
@@ -1121,6 +1203,10 @@ TEST(RoundHoleBruteForce, RandomNearContactPoses) {
         tilt = (90 + 90 * unit(rng)) * kDeg;
         rho = 15e-3 * unit(rng);
         break;
+      case 5:
+        tilt = 0.03 * unit(rng);
+        rho = clearance + w + 0.2e-3 + 12e-3 * unit(rng);
+        break;
     }
     const double phi = 2 * kPi * unit(rng), yaw = 2 * kPi * unit(rng), spin = 2 * kPi * unit(rng);
     const auto pose = [&](double z) {
@@ -1135,19 +1221,21 @@ TEST(RoundHoleBruteForce, RandomNearContactPoses) {
       return g;
     };
     const double target = (unit(rng) - 0.2) * kMargin;
-    double hi = parts.peg.length + r + 1e-3;  // no part of the peg below z = 1 mm
-    double lo = hi;
-    while (lo > -parts.hole.depth - 2 * parts.peg.length && smallest(lo) >= target) {
-      hi = lo, lo -= 0.5e-3;
+    // Down by half the distance left each time: distances change at most as fast as the
+    // height, so the peg approaches its first contact from above and never sinks past it by
+    // more than the 1 um floor of the step (unless the library misses a contact, which the
+    // brute force below then finds). The floor keeps a peg moving past a wall it does not
+    // approach (a gap that lowering does not close).
+    constexpr double kMinStep = 1e-6;
+    double z = parts.peg.length + r + 1e-3;  // no part of the peg below z = 1 mm
+    bool landed = false;
+    for (int step = 0; step < 50000 && !landed; ++step) {
+      const double gap = smallest(z);
+      landed = gap <= target + 0.1 * kMargin;
+      if (!landed) z -= std::max(0.5 * (gap - target), kMinStep);
     }
-    ASSERT_LT(smallest(lo), target) << "the peg went through the block";
-    for (int it = 0; it < 60 && hi - lo > 1e-16; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (smallest(mid) < target ? lo : hi) = mid;
-    }
-    // A first contact: the library must see it (a contact that vanishes while the peg sinks
-    // in would have let the descent skip past it).
-    ASSERT_LT(smallest(hi), kMargin) << "landed without a contact at z = " << hi;
+    ASSERT_TRUE(landed) << "no contact on the way down";
+    const double hi = z;
     CompareWithBruteForce(parts, pose(hi), kMargin, &compared);
     if (HasFatalFailure() || HasNonfatalFailure()) return;
   }
