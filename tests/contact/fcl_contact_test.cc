@@ -7,7 +7,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -34,6 +33,7 @@
 #include "io/input_error.h"
 #include "io/task_loader.h"
 #include "tests/support/sample_scale.h"
+#include "tests/support/scratch_dir.h"
 
 namespace finemotion::contact {
 namespace {
@@ -377,18 +377,8 @@ double FloatRounding(double x) { return std::abs(x) * 6e-8 + 1e-30; }
 // Each test gets a fresh folder of its own, so tests can run in parallel (ctest -j).
 class StlFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("finemotion_stl_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(root_, ignored);
-  }
-  fs::path root_;
+  test_support::ScratchDir scratch_{"finemotion_stl"};
+  const fs::path root_ = scratch_.path();
 };
 
 void ExpectSameSurface(const TriangleMesh& read, const TriangleMesh& original) {

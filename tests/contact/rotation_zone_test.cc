@@ -48,10 +48,12 @@ Config RandomTwoPoint(std::mt19937_64& rng) {
   return c;
 }
 
-// A point strictly inside a convex polygon: positive random weights on its vertices.
-Eigen::Vector2d RandomInside(const std::vector<Eigen::Vector2d>& vertices, std::mt19937_64& rng) {
+// A point strictly inside a convex polygon or polyhedron: positive random weights on its
+// vertices.
+template <typename Vector>
+Vector RandomInside(const std::vector<Vector>& vertices, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> w(0.01, 1.0);
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Vector sum = Vector::Zero();
   double total = 0;
   for (const auto& v : vertices) {
     const double weight = w(rng);
@@ -295,14 +297,7 @@ TEST(SpatialRotationZones, SoundAndTightOnRandomThreePointConfigurations) {
       ++zones_tested;
       const auto& v = zone->polyhedron.vertices;
       for (int k = 0; k < 50; ++k) {
-        Eigen::Vector3d O = Eigen::Vector3d::Zero();
-        double total = 0;
-        for (const auto& vertex : v) {
-          const double weight = 0.01 + w(rng);
-          O += weight * vertex;
-          total += weight;
-        }
-        O /= total;
+        const Eigen::Vector3d O = RandomInside(v, rng);
         for (int j = 0; j < 50; ++j) {
           std::vector<Eigen::Vector3d> forces;
           for (const auto& cone_edges : edges) {
@@ -336,14 +331,8 @@ TEST(SpatialRotationZones, SoundAndTightOnRandomThreePointConfigurations) {
       // point that doubles can place inside it: skip those.
       constexpr double kSliverVolume = 1e-12 * 1e-3;  // 1e-12 of the 0.1 m box's volume
       for (int k = 0; k < 20 && zone->polyhedron.volume > kSliverVolume; ++k) {
-        Eigen::Vector3d O = Eigen::Vector3d::Zero();
-        double total = 0;
-        for (const auto& vertex : v) {
-          const double weight = 0.01 + w(rng);
-          O += weight * vertex;
-          total += weight;
-        }
-        EXPECT_TRUE(InSpatialZoneCircular(zones.cones, zones.axis, O / total, zone->sign));
+        EXPECT_TRUE(
+            InSpatialZoneCircular(zones.cones, zones.axis, RandomInside(v, rng), zone->sign));
       }
     }
   }

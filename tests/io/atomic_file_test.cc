@@ -14,6 +14,8 @@
 #include <system_error>
 #include <vector>
 
+#include "tests/support/scratch_dir.h"
+
 namespace finemotion::io {
 namespace {
 
@@ -44,21 +46,8 @@ std::vector<std::string> Listing(const fs::path& folder) {
 // Each test gets a fresh folder of its own, so tests can run in parallel (ctest -j).
 class AtomicFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "." + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');  // parameterised names hold slashes
-    root_ = fs::temp_directory_path() /
-            ("finemotion_atomic_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(root_, ignored);
-  }
-
-  fs::path root_;
+  test_support::ScratchDir scratch_{"finemotion_atomic"};
+  const fs::path root_ = scratch_.path();
 };
 
 TEST_F(AtomicFileTest, CreatesFileWithExactContents) {
