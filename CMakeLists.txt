@@ -30,6 +30,7 @@ include(cmake/FinemotionDependencies.cmake)
 add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(contact)
+add_subdirectory(control)
 add_subdirectory(planner)
 add_subdirectory(cli)
 

@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "cli/exit_codes.h"
+#include "cli/option_field.h"
+#include "contact/contact_figure.h"
 #include "contact/contact_model.h"
 #include "contact/contact_report.h"
 #include "io/atomic_file.h"
@@ -14,12 +16,6 @@
 
 namespace finemotion::cli {
 namespace {
-
-io::InputLocation OptionField(std::string_view option) {
-  io::InputLocation where;
-  where.field = option;
-  return where;
-}
 
 std::vector<double> ParsePose(const std::string& text, int dimension) {
   const std::vector<io::Quantity> kinds =
@@ -71,9 +67,6 @@ int RunContact(const ContactOptions& options, std::ostream& out) {
       throw io::InputError(OptionField("--margin"),
                            "'" + options.margin + "' must not be negative");
     }
-  }
-  if (!options.svg_path.empty() && task.dimension != 2) {
-    throw io::InputError(OptionField("--svg"), "the contact figure is drawn for planar tasks only");
   }
   std::optional<Eigen::Vector2d> applied_force;
   if (!options.applied_force.empty()) {

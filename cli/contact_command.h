@@ -15,7 +15,7 @@ struct ContactOptions {
   std::string axis;           // "ax ay az" (3D): moment axis of the zones
   bool json = false;
   std::string output_path;  // -o
-  std::string svg_path;     // --svg (planar tasks)
+  std::string svg_path;     // --svg: the figure (3D tasks: a section through the hole axis)
 };
 
 // Reads and validates everything before writing anything; throws io::InputError /

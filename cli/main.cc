@@ -10,6 +10,7 @@
 
 #include "cli/contact_command.h"
 #include "cli/exit_codes.h"
+#include "cli/robot_command.h"
 #include "cli/zones_command.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -94,20 +95,24 @@ with R = Rz(yaw) Ry(pitch) Rx(roll). Values may carry units; plain numbers are S
 
 What it reports (docs/contact.md): every contact within the margin (point on the hole
 part, normal from the hole part into the peg, gap, the features that meet), the contact
-state, and for planar tasks the ccw and cw rotation zones: where the reference point O
-must be for every reaction in the friction cones to turn the peg that way.
+state, and the ccw and cw rotation zones: where the reference point O must be for every
+reaction in the friction cones to turn the peg that way (planar: polygons; 3D: polyhedra
+for moments about --axis). The figure (--svg) is the plane of the task, or in 3D a section
+through the hole axis across the moment axis.
 
 Examples:
   finemotion contact data/tasks/planar_peg_in_hole.yaml --pose "0.0054 mm, -20 mm, 0.06 deg"
   finemotion contact data/tasks/planar_peg_in_hole.yaml --pose "0 -30mm 0" --json
   finemotion contact T.yaml --pose "0.01 mm -5 mm 1 deg" --margin 1um --svg contact.svg
+  finemotion contact data/tasks/cylinder_peg_in_hole.yaml --pose "0.02mm 0 -11mm 0 -0.2deg 0" --json
+  finemotion contact data/tasks/stacking.yaml --pose "0 0 0 0 1deg 0"
 Exit codes: 0 done; 2 bad input or usage (one line says why); 3 internal error.)";
 
 CLI::App* AddContact(CLI::App& app, cli::ContactOptions& options) {
   CLI::App* contact = app.add_subcommand(
       "contact",
       "Contacts at one pose of the peg: points, normals, gaps, features, the contact state, "
-      "friction cones and (planar) the cw/ccw rotation zones of the paper's Fig. 4.");
+      "friction cones and the cw/ccw rotation zones of the paper's Fig. 4 (3D: volumes).");
   contact->add_option("TASK", options.task_path, "task file (YAML, finemotion: 1)")
       ->required()
       ->type_name("TASK.yaml");
@@ -137,10 +142,51 @@ CLI::App* AddContact(CLI::App& app, cli::ContactOptions& options) {
       ->type_name("FILE");
   contact
       ->add_option("--svg", options.svg_path,
-                   "draw hole, peg, contacts, cones and zones to FILE (planar tasks)")
+                   "draw hole, peg, contacts, cones and zones to FILE (3D: a section through the "
+                   "hole axis)")
       ->type_name("FILE");
   contact->footer(kContactFooter);
   return contact;
+}
+
+constexpr const char* kRobotFooter = R"(
+Frames (docs/control.md): W is the robot's base. The Jacobian J0 maps joint rates to the
+velocity (v, w) of the point, given in the link's frame, expressed in W: rows vx vy vz, then
+wx wy wz. b is the Coriolis and centrifugal part only; g the gravity part:
+A(q) qdd + b(q, qd) + g(q) = torques. Lambda = (J0 A^-1 J0^T)^-1 over the task space (6 rows,
+or vx vy wz for planar models); where J0 is singular it is reported as such, never as NaN.
+
+Models: free (free rigid body, q = x y z qw qx qy qz), free2d (q = x y theta), planar3r,
+puma560, arm7, a DH robot file (*.yaml) or a URDF (*.urdf).
+
+Examples:
+  finemotion robot puma560 --q "0 45deg -90deg 0 30deg 0"
+  finemotion robot arm7 --q "0 -0.3 0 -2 0 1.7 0.8" --qd "0.1 0 0 0 0 0 0" --json
+  finemotion robot data/robots/two_link_planar.urdf --q "30 deg, 60 deg" --link tip
+Exit codes: 0 done; 2 bad input or usage (one line says why); 3 internal error.)";
+
+CLI::App* AddRobot(CLI::App& app, cli::RobotOptions& options) {
+  CLI::App* robot = app.add_subcommand(
+      "robot",
+      "Check a robot model: mass matrix A(q), Coriolis/centrifugal b(q, qd), gravity g(q), "
+      "the basic Jacobian at a point of a link and the task-space inertia Lambda.");
+  robot->add_option("MODEL", options.model, "built-in robot name, DH robot file or URDF")
+      ->required()
+      ->type_name("MODEL_OR_URDF");
+  robot->add_option("--q", options.q, "configuration, one value per coordinate (units allowed)")
+      ->required()
+      ->type_name("\"q1 ...\"");
+  robot->add_option("--qd", options.qd, "joint rates in rad/s or m/s (default 0)")
+      ->type_name("\"qd1 ...\"");
+  robot->add_option("--link", options.link, "link of the Jacobian (default: the last link)")
+      ->type_name("NAME");
+  robot->add_option("--point", options.point, "point in the link frame (default: its origin)")
+      ->type_name("\"x y z\"");
+  robot->add_option("--gravity", options.gravity, "gravity vector in m/s^2 (default: the model's)")
+      ->type_name("\"gx gy gz\"");
+  robot->add_flag("--json", options.json, "print one JSON object (finemotion.robot/1)");
+  robot->footer(kRobotFooter);
+  return robot;
 }
 
 }  // namespace
@@ -158,17 +204,21 @@ int main(int argc, char** argv) {
   const CLI::App* zones = AddZones(app, zones_options);
   cli::ContactOptions contact_options;
   const CLI::App* contact = AddContact(app, contact_options);
+  cli::RobotOptions robot_options;
+  const CLI::App* robot = AddRobot(app, robot_options);
 
   try {
     app.parse(argc, argv);
     if (zones->parsed()) return cli::RunZones(zones_options, std::cout);
     if (contact->parsed()) return cli::RunContact(contact_options, std::cout);
+    if (robot->parsed()) return cli::RunRobot(robot_options, std::cout);
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as "errors" with exit code 0.
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "finemotion: error: " << e.what() << " (see 'finemotion "
               << (zones->parsed()     ? "zones "
                   : contact->parsed() ? "contact "
+                  : robot->parsed()   ? "robot "
                                       : "")
               << "--help')\n";
     return cli::kExitBadInput;

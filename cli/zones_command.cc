@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli/exit_codes.h"
+#include "cli/option_field.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/task_loader.h"
@@ -15,13 +16,6 @@
 
 namespace finemotion::cli {
 namespace {
-
-// Where a command-line value came from: an option, no file, no line.
-io::InputLocation OptionField(std::string_view option) {
-  io::InputLocation where;
-  where.field = option;
-  return where;
-}
 
 // A command-line value with a unit; the message names the option.
 double ParseOptionQuantity(std::string_view option, std::string_view text, io::Quantity q) {

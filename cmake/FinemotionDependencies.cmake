@@ -13,6 +13,18 @@ find_package(fcl 0.7 REQUIRED CONFIG)
 find_package(yaml-cpp 0.7 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)
+# urdfdom: the URDF loader (control/urdf_loader.cc, private); its config gives imported
+# targets urdfdom::urdfdom_model (and brings console_bridge and urdfdom_headers).
+find_package(urdfdom REQUIRED CONFIG)
+# KDL is the independent implementation our robot dynamics are checked and timed against:
+# tests and bench only. Its config defines no target, only orocos_kdl_LIBRARIES (a bare
+# library name) and include folders: wrap them in an imported target.
+if(FINEMOTION_BUILD_TESTS OR FINEMOTION_BUILD_BENCH)
+  find_package(orocos_kdl 1.5 REQUIRED CONFIG)
+  add_library(finemotion::kdl INTERFACE IMPORTED)
+  target_link_libraries(finemotion::kdl INTERFACE ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
+  target_include_directories(finemotion::kdl INTERFACE ${orocos_kdl_INCLUDE_DIRS})
+endif()
 if(FINEMOTION_BUILD_TESTS)
   find_package(GTest 1.12 REQUIRED CONFIG)
   find_package(tinyxml2 REQUIRED CONFIG)

@@ -10,14 +10,16 @@
 namespace finemotion::contact {
 
 AnalyticContact::AnalyticContact(const io::Task& task) : task_(task) {
-  const geometry::PegShape shape = task.peg.shape;
-  const bool supported =
-      shape == geometry::PegShape::kRectangle ||
-      (shape == geometry::PegShape::kCylinder && task.kind == io::TaskKind::kPegInHole);
-  if (!supported) {
-    throw std::invalid_argument("contact: no exact model yet for a " +
-                                std::string(geometry::ToString(shape)) + " peg in a " +
-                                std::string(io::ToString(task.kind)) + " task");
+  // Every peg shape has an exact model against its matching hole and against a plate; the
+  // task loader guarantees the pairing, a Task built in code may not.
+  if (task.hole.has_value() == task.base.has_value()) {
+    throw std::invalid_argument("contact: a task needs exactly one of a hole and a base plate");
+  }
+  if (task.hole && task.hole->shape != geometry::MatchingHole(task.peg.shape)) {
+    throw std::invalid_argument(
+        "contact: a " + std::string(geometry::ToString(task.peg.shape)) + " peg needs a " +
+        std::string(geometry::ToString(geometry::MatchingHole(task.peg.shape))) + " hole, not a " +
+        std::string(geometry::ToString(task.hole->shape)) + " one");
   }
 }
 
@@ -29,7 +31,12 @@ std::vector<ContactPoint> AnalyticContact::FindContacts(const Eigen::Isometry3d&
     return task_.hole ? FindSlotContacts(task_.peg, *task_.hole, X_HP, margin)
                       : FindPlanarPlateContacts(task_.peg, *task_.base, X_HP, margin);
   }
-  return FindRoundHoleContacts(task_.peg, *task_.hole, X_HP, margin);
+  if (task_.peg.shape == geometry::PegShape::kBox) {
+    return task_.hole ? FindSquareHoleContacts(task_.peg, *task_.hole, X_HP, margin)
+                      : FindBoxPlateContacts(task_.peg, *task_.base, X_HP, margin);
+  }
+  return task_.hole ? FindRoundHoleContacts(task_.peg, *task_.hole, X_HP, margin)
+                    : FindDiscPlateContacts(task_.peg, *task_.base, X_HP, margin);
 }
 
 void SortContacts(std::vector<ContactPoint>& contacts) {

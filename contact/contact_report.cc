@@ -10,7 +10,6 @@
 #include "geometry/pose.h"
 #include "io/detail/json.h"
 #include "io/format.h"
-#include "io/svg_plot.h"
 
 namespace finemotion::contact {
 namespace {
@@ -26,14 +25,6 @@ Eigen::Isometry3d PoseToIsometry(int dimension, const std::vector<double>& pose)
   FM_DEMAND(pose.size() == 6, "a spatial pose is x y z roll pitch yaw");
   return geometry::ToIsometry(
       geometry::PoseRpy{pose[0], pose[1], pose[2], pose[3], pose[4], pose[5]});
-}
-
-// The box the zones are clipped to: centred on the mouth, large enough to hold the peg near
-// it and every reference point a strategy would use.
-geometry::Box2 ZoneBox(const io::Task& task) {
-  const double R = task.hole ? task.hole->radius + task.hole->chamfer : task.base->radius;
-  const double half = std::max(2.0 * R, task.peg.length);
-  return {Eigen::Vector2d(-half, -half), Eigen::Vector2d(half, half)};
 }
 
 Json Vector(const Eigen::Vector3d& v, int dimension) {
@@ -54,6 +45,18 @@ Json ZoneJson(const RotationZone& zone) {
 }
 
 }  // namespace
+
+// Large enough to hold the peg near the mouth and every reference point a strategy would use.
+geometry::Box2 ContactZoneBox(const io::Task& task) {
+  const double R = task.hole ? task.hole->radius + task.hole->chamfer : task.base->radius;
+  const double half = std::max(2.0 * R, task.peg.length);
+  return {Eigen::Vector2d(-half, -half), Eigen::Vector2d(half, half)};
+}
+
+Eigen::Vector3d DefaultMomentAxis(const Eigen::Isometry3d& X_HP) {
+  const Eigen::Vector3d tilt = Eigen::Vector3d::UnitZ().cross(X_HP.linear().col(2));
+  return tilt.norm() > 1e-12 ? Eigen::Vector3d(tilt.normalized()) : Eigen::Vector3d::UnitX();
+}
 
 ContactReport MakeContactReport(const io::Task& task, const std::vector<double>& pose,
                                 double margin, const std::optional<Eigen::Vector2d>& applied_force,
@@ -81,21 +84,18 @@ ContactReport MakeContactReport(const io::Task& task, const std::vector<double>&
   report.state = ClassifyContacts(report.contacts, task.dimension);
   if (task.dimension == 2 && !report.contacts.empty()) {
     report.zones =
-        CalcPlanarRotationZones(report.contacts, report.mu, report.theta_u, ZoneBox(task));
+        CalcPlanarRotationZones(report.contacts, report.mu, report.theta_u, ContactZoneBox(task));
     if (applied_force) {
       report.balance =
           CalcForceBalanceZones(report.zones->cones, *applied_force, report.zones->box);
     }
   }
+  // The moment axis: z for planar tasks; in 3D the given one or the one that undoes the tilt.
+  const Eigen::Vector3d a = task.dimension == 2 ? Eigen::Vector3d::UnitZ()
+                            : axis              ? *axis
+                                                : DefaultMomentAxis(report.X_HP);
   if (task.dimension == 3 && !report.contacts.empty()) {
-    Eigen::Vector3d a = Eigen::Vector3d::UnitX();
-    if (axis) {
-      a = *axis;
-    } else {
-      const Eigen::Vector3d tilt = Eigen::Vector3d::UnitZ().cross(report.X_HP.linear().col(2));
-      if (tilt.norm() > 1e-12) a = tilt.normalized();
-    }
-    const geometry::Box2 b2 = ZoneBox(task);
+    const geometry::Box2 b2 = ContactZoneBox(task);
     const geometry::Box3 box{Eigen::Vector3d(b2.min.x(), b2.min.x(), b2.min.y()),
                              Eigen::Vector3d(b2.max.x(), b2.max.x(), b2.max.y())};
     report.spatial_zones =
@@ -103,9 +103,8 @@ ContactReport MakeContactReport(const io::Task& task, const std::vector<double>&
   }
   if (report.contacts.size() == 1) {
     const ContactPoint& c = report.contacts.front();
-    report.partition =
-        CalcPartition(c.nhat_H, c.p_HC, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(),
-                      report.X_HP.translation(), Eigen::Vector3d::Zero());
+    report.partition = CalcPartition(c.nhat_H, c.p_HC, Eigen::Vector3d::Zero(), a,
+                                     report.X_HP.translation(), Eigen::Vector3d::Zero());
   }
   return report;
 }
@@ -229,106 +228,6 @@ std::string ContactReportText(const ContactReport& r) {
     out << "  partitioning line: " << ToString(r.partition->status) << "\n";
   }
   return out.str();
-}
-
-namespace {
-
-io::SvgStyle Style(const char* stroke, double width, const char* fill = "none",
-                   double fill_opacity = 1.0, const char* dash = "") {
-  io::SvgStyle s;
-  s.stroke = stroke;
-  s.stroke_width = width;
-  s.fill = fill;
-  s.fill_opacity = fill_opacity;
-  s.dash = dash;
-  return s;
-}
-
-// The hole part's cross-section as closed polygons (material), within the view.
-std::vector<std::vector<Eigen::Vector2d>> MaterialOutline(const io::Task& task, double half) {
-  const double far = 4 * half;
-  if (task.base) {
-    const double R = task.base->radius, D = task.base->depth;
-    return {{{-R, -D}, {R, -D}, {R, 0}, {-R, 0}}};
-  }
-  const geometry::Hole& h = *task.hole;
-  const double R = h.radius, w = h.chamfer, D = h.depth;
-  const double c = w > 0 ? w * std::tan(h.chamfer_angle) : 0.0;
-  return {{{-far, -D - far},
-           {far, -D - far},
-           {far, 0},
-           {R + w, 0},
-           {R, -c},
-           {R, -D},
-           {-R, -D},
-           {-R, -c},
-           {-R - w, 0},
-           {-far, 0}}};
-}
-
-}  // namespace
-
-std::string ContactReportSvg(const ContactReport& r, const io::Task& task) {
-  FM_DEMAND(r.dimension == 2, "the contact figure is planar");
-  const geometry::Box2 box = r.zones ? r.zones->box : ZoneBox(task);
-  const double half = box.max.x();
-  io::SvgWriter svg(700, 700);
-  svg.Title("finemotion contact: " + r.source);
-  io::SvgPlot plot(svg, io::PlotAxis{box.min.x(), box.max.x(), 1e3, "x [mm]"},
-                   io::PlotAxis{box.min.y(), box.max.y(), 1e3, "y [mm]"},
-                   "Contact state: " + std::string(ToString(r.state.state)));
-  for (const auto& polygon : MaterialOutline(task, half)) {
-    plot.Polygon(polygon, Style("#555555", 1.0, "#cccccc"));
-  }
-  // The peg.
-  const double pr = task.peg.radius, L = task.peg.length;
-  std::vector<Eigen::Vector2d> peg;
-  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(-pr, 0), Eigen::Vector2d(pr, 0),
-                                        Eigen::Vector2d(pr, L), Eigen::Vector2d(-pr, L)}) {
-    peg.push_back((r.X_HP * Eigen::Vector3d(corner.x(), corner.y(), 0)).head<2>());
-  }
-  plot.Polygon(peg, Style("black", 1.5, "#fee08b", 0.6));
-  if (r.zones) {
-    if (!r.zones->ccw.polygon.empty) {
-      plot.Polygon(r.zones->ccw.polygon.vertices, Style("#2166ac", 1.5, "#4393c3", 0.35));
-    }
-    if (!r.zones->cw.polygon.empty) {
-      plot.Polygon(r.zones->cw.polygon.vertices, Style("#b2182b", 1.5, "#f4a582", 0.45));
-    }
-  }
-  // Contacts, their cones and (one contact) the partitioning line.
-  const double ray = 0.25 * half;
-  for (const ContactPoint& c : r.contacts) {
-    const FrictionCone cone = MakeFrictionCone(c, r.mu, r.theta_u);
-    const Eigen::Vector2d p = c.p_HC.head<2>();
-    for (const Eigen::Vector3d& e : PlanarConeEdges(cone)) {
-      plot.Polyline({p, p + ray * e.head<2>()}, Style("#1a9850", 1.5));
-    }
-    plot.Polyline({p, p + 0.6 * ray * c.nhat_H.head<2>()},
-                  Style("#1a9850", 1.0, "none", 1.0, "3 2"));
-    plot.Marker(p.x(), p.y(), "", Style("black", 2.0));
-  }
-  if (r.partition && r.partition->status == PartitionStatus::kDefined) {
-    const Eigen::Vector2d p = r.partition->point.head<2>();
-    const Eigen::Vector2d d = r.contacts.front().nhat_H.head<2>().normalized();
-    plot.Polyline({p - 4 * half * d, p + 4 * half * d}, Style("#762a83", 1.5, "none", 1.0, "6 3"));
-  }
-  std::vector<io::LegendEntry> legend;
-  legend.push_back({"hole part", Style("#555555", 1.0, "#cccccc"), true});
-  legend.push_back({"peg", Style("black", 1.0, "#fee08b", 0.6), true});
-  if (r.zones) {
-    legend.push_back(
-        {"ccw zone (O here turns the peg ccw)", Style("#2166ac", 1, "#4393c3", 0.35), true});
-    legend.push_back(
-        {"cw zone (O here turns the peg cw)", Style("#b2182b", 1, "#f4a582", 0.45), true});
-  }
-  legend.push_back({"friction cone edges", Style("#1a9850", 1.5), false});
-  if (r.partition)
-    legend.push_back(
-        {"partitioning line (one reaction)", Style("#762a83", 1.5, "none", 1, "6 3"), false});
-  plot.DrawAxes();
-  plot.Legend(legend, io::LegendCorner::kTopRight);
-  return svg.Finish();
 }
 
 }  // namespace finemotion::contact

@@ -1,7 +1,7 @@
 #pragma once
-// The outputs of `finemotion contact`: one JSON object (finemotion.contact/1) and an SVG
-// figure in the spirit of the paper's Fig. 1 and Fig. 4. Key names are a public contract
-// (docs/contact.md).
+// The outputs of `finemotion contact`: one JSON object (finemotion.contact/1) and a text
+// summary. Key names are a public contract (docs/contact.md). The SVG figure is in
+// contact/contact_figure.h.
 
 #include <Eigen/Geometry>
 #include <optional>
@@ -35,7 +35,8 @@ struct ContactReport {
   std::optional<ForceBalanceZones> balance;           // the same under force balance, when an
                                                       // applied force was given
   std::optional<PartitionResult> partition;           // one contact: its normal force as f_R, O at
-                                                      // the peg frame's origin, axis z
+                                                      // the peg frame's origin, about z (planar)
+                                                      // or the zones' moment axis (3D)
 };
 
 // Runs the query and fills the report. Throws std::invalid_argument when the pose puts the
@@ -51,8 +52,15 @@ ContactReport MakeContactReport(const io::Task& task, const std::vector<double>&
 
 std::string ContactReportJson(const ContactReport& report);
 std::string ContactReportText(const ContactReport& report);
-// Planar only (demands dimension 2): hole part, peg, contacts, cones, zones, and for a single
-// reaction the partitioning line.
-std::string ContactReportSvg(const ContactReport& report, const io::Task& task);
+
+// The box the zones are clipped to (and the figure shows): centred on the mouth, a square of
+// half-width max(2 (R + chamfer), peg length), m. Planar zones use it as is; 3D zones use
+// x, y in [min.x, max.x] and z in [min.y, max.y].
+geometry::Box2 ContactZoneBox(const io::Task& task);
+
+// The default moment axis of the 3D zones at peg pose X_HP: the horizontal axis about which
+// the peg's tilt would be undone, z x peg axis normalised, or x for a peg within 1e-12 rad
+// of upright (unit, in H).
+Eigen::Vector3d DefaultMomentAxis(const Eigen::Isometry3d& X_HP);
 
 }  // namespace finemotion::contact

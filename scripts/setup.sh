@@ -15,6 +15,8 @@ packages=(
   libgtest-dev libgmock-dev        # tests
   libtinyxml2-dev                  # tests: check that SVG output is well-formed XML
   libbenchmark-dev                 # bench/
+  liburdfdom-dev                   # URDF robot models (control/urdf_loader.cc)
+  liborocos-kdl-dev                # tests, bench: robot dynamics cross-check and baseline
 )
 
 missing=()

@@ -6,11 +6,13 @@
 #include <tinyxml2.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 
 #include "tests/cli/cli_fixture.h"
+#include "tests/support/xml.h"
 
 namespace {
 
@@ -127,6 +129,27 @@ TEST_F(ContactCli, SvgIsWellFormed) {
   tinyxml2::XMLDocument doc;
   EXPECT_EQ(doc.Parse(text.c_str(), text.size()), tinyxml2::XML_SUCCESS) << doc.ErrorStr();
   EXPECT_NE(text.find("Contact state: line"), std::string::npos);
+}
+
+TEST_F(ContactCli, SpatialSvgIsASection) {
+  // The shipped cylinder tilted by 0.2 deg about y in Whitney's two-point contact (as in the
+  // planar case above): the figure is the section through the hole axis in the plane of tilt.
+  const double r = 10e-3, R = 10.02e-3, theta = 0.2 * std::numbers::pi / 180;
+  const double l = (2 * R - r * (std::cos(theta) + 1 / std::cos(theta))) / std::tan(theta);
+  const std::string pose =
+      Full(R - r * std::cos(theta)) + " 0 " + Full(-l) + " 0 " + Full(-theta) + " 0";
+  const auto svg = dir_ / "contact_3d.svg";
+  const CliResult res = Run("contact data/tasks/cylinder_peg_in_hole.yaml --json --pose '" + pose +
+                            "' --svg '" + svg.string() + "'");
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  EXPECT_EQ(nlohmann::json::parse(res.out).at("state"), "two_point");
+  ASSERT_TRUE(std::filesystem::exists(svg));
+  const std::string text = ReadFile(svg);
+  const auto doc = finemotion::test_support::ParseXml(text);
+  EXPECT_NE(text.find("section through the hole axis"), std::string::npos);
+  EXPECT_EQ(finemotion::test_support::Elements(*doc, "circle").size(), 2u);  // the contacts
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  EXPECT_EQ(text.find("inf"), std::string::npos);
 }
 
 }  // namespace

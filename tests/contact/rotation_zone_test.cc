@@ -296,9 +296,9 @@ TEST(SpatialRotationZones, SoundAndTightOnRandomThreePointConfigurations) {
       if (zone->polyhedron.empty) continue;
       ++zones_tested;
       const auto& v = zone->polyhedron.vertices;
-      for (int k = 0; k < 50; ++k) {
+      for (int k = 0; k < 100; ++k) {
         const Eigen::Vector3d O = RandomInside(v, rng);
-        for (int j = 0; j < 50; ++j) {
+        for (int j = 0; j < 100; ++j) {
           std::vector<Eigen::Vector3d> forces;
           for (const auto& cone_edges : edges) {
             Eigen::Vector3d f = Eigen::Vector3d::Zero();

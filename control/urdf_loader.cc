@@ -1,0 +1,199 @@
+// URDF through urdfdom. urdfdom reports its own errors (malformed XML, a link with two
+// parents, a missing link) only through console_bridge and returns null; a capturing
+// console_bridge handler turns them into the InputError's message. Our own rules (no
+// <inertial> on a moving link, floating and planar joints) name the element themselves.
+
+#include <console_bridge/console.h>
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+
+#include "control/robot_loader.h"
+#include "io/input_error.h"
+
+namespace finemotion::control {
+namespace {
+
+// Keeps the first error urdfdom logs; the global handler is swapped only under a lock.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) {
+      first_error = text;
+    }
+  }
+  std::string first_error;
+};
+
+std::mutex& ParserMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+io::InputError UrdfError(const std::string& file, const std::string& element,
+                         const std::string& message) {
+  io::InputLocation where;
+  where.file = file;
+  where.field = element;
+  return io::InputError(where, message);
+}
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+// The link's <inertial>: the centre of mass and the inertia's axes are its <origin>.
+MassProperties ToMass(const urdf::Inertial& inertial) {
+  MassProperties mass;
+  mass.mass = inertial.mass;
+  const Eigen::Isometry3d X_LC = ToIsometry(inertial.origin);
+  mass.com = X_LC.translation();
+  Eigen::Matrix3d I;
+  I << inertial.ixx, inertial.ixy, inertial.ixz, inertial.ixy, inertial.iyy, inertial.iyz,
+      inertial.ixz, inertial.iyz, inertial.izz;
+  mass.inertia_com = X_LC.linear() * I * X_LC.linear().transpose();
+  return mass;
+}
+
+struct Builder {
+  const std::string& file;
+  RobotModel& model;
+
+  void AddChildren(const urdf::Link& link, int frame) {
+    for (const urdf::JointSharedPtr& joint : link.child_joints) {
+      const urdf::LinkSharedPtr child = [&] {
+        urdf::LinkSharedPtr found;
+        for (const urdf::LinkSharedPtr& candidate : link.child_links) {
+          if (candidate->name == joint->child_link_name) found = candidate;
+        }
+        return found;
+      }();
+      const std::string element = "joint '" + joint->name + "'";
+      if (!child) throw UrdfError(file, element, "its child link is missing");
+      for (const LinkFrame& known : model.frames) {
+        if (known.name == child->name) {
+          throw UrdfError(file, element,
+                          "closes a kinematic loop: link '" + child->name +
+                              "' is already in the tree (closed chains are not supported)");
+        }
+      }
+      const Eigen::Isometry3d X_LpJ = ToIsometry(joint->parent_to_joint_origin_transform);
+      int child_frame = 0;
+      try {
+        switch (joint->type) {
+          case urdf::Joint::FIXED:
+            child_frame =
+                AddFixedLink(model, child->name, frame, X_LpJ,
+                             child->inertial ? ToMass(*child->inertial) : MassProperties{});
+            break;
+          case urdf::Joint::REVOLUTE:
+          case urdf::Joint::CONTINUOUS:
+          case urdf::Joint::PRISMATIC: {
+            if (!child->inertial) {
+              throw UrdfError(file, "link '" + child->name + "'",
+                              "no <inertial>: a link moved by a joint (" + joint->name +
+                                  ") needs its mass and inertia");
+            }
+            const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
+            if (!(axis.norm() > 0) || !axis.allFinite()) {
+              throw UrdfError(file, element, "<axis> must be a non-zero vector");
+            }
+            // Our joint frame J turns the URDF axis onto z: J = U R_a with R_a e_z = a. The
+            // URDF child link is then L = U Rot(a, q) = B R_aᵀ, so X_BL = R_aᵀ.
+            const Eigen::Matrix3d R_a =
+                Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
+                    .toRotationMatrix();
+            Eigen::Isometry3d X_LpJ_z = X_LpJ;
+            X_LpJ_z.linear() = X_LpJ.linear() * R_a;
+            Eigen::Isometry3d X_BL = Eigen::Isometry3d::Identity();
+            X_BL.linear() = R_a.transpose();
+            child_frame = AddJoint(model, joint->name,
+                                   joint->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic
+                                                                         : JointType::kRevolute,
+                                   frame, X_LpJ_z, child->name, X_BL, ToMass(*child->inertial));
+            break;
+          }
+          case urdf::Joint::FLOATING:
+            throw UrdfError(file, element,
+                            "type floating is not supported (revolute, continuous, prismatic, "
+                            "fixed); the free object is the built-in 'free'");
+          case urdf::Joint::PLANAR:
+            throw UrdfError(file, element,
+                            "type planar is not supported (revolute, continuous, prismatic, "
+                            "fixed); the planar free object is the built-in 'free2d'");
+          default:
+            throw UrdfError(file, element,
+                            "unknown joint type (revolute, continuous, prismatic, fixed)");
+        }
+      } catch (const io::InputError&) {
+        throw;
+      } catch (const std::invalid_argument& e) {
+        throw UrdfError(file, element, e.what());
+      }
+      AddChildren(*child, child_frame);
+    }
+  }
+};
+
+// urdfdom links a tree with shared pointers both ways (a link holds its children, a child
+// its parent joint), and a closed chain it accepted is a cycle that never frees: cut every
+// link's edges when done, on every path out.
+struct CutLinkEdges {
+  urdf::ModelInterfaceSharedPtr model;
+  ~CutLinkEdges() {
+    if (!model) return;
+    for (auto& entry : model->links_) {
+      entry.second->child_links.clear();
+      entry.second->child_joints.clear();
+      entry.second->parent_joint.reset();
+    }
+  }
+};
+
+}  // namespace
+
+RobotModel ParseUrdf(const std::string& xml_text, const std::string& source_name) {
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  std::string urdf_error;
+  {
+    const std::lock_guard<std::mutex> lock(ParserMutex());
+    CapturingHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    try {
+      urdf_model = urdf::parseURDF(xml_text);
+    } catch (const std::exception& e) {
+      handler.first_error = e.what();
+      urdf_model.reset();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    urdf_error = handler.first_error;
+  }
+  if (!urdf_model) {
+    throw UrdfError(source_name, "",
+                    "not a valid URDF: " +
+                        (urdf_error.empty() ? std::string("urdfdom rejected it") : urdf_error));
+  }
+  const CutLinkEdges cut{urdf_model};
+  const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
+  if (!root) throw UrdfError(source_name, "", "not a valid URDF: no root link");
+  RobotModel model = MakeEmptyTree(urdf_model->getName(), root->name);
+  model.source = source_name;
+  Builder builder{source_name, model};
+  builder.AddChildren(*root, 0);
+  if (model.bodies.empty()) {
+    throw UrdfError(source_name, "", "no moving joint (revolute, continuous or prismatic)");
+  }
+  FinishModel(model);
+  return model;
+}
+
+}  // namespace finemotion::control

@@ -1,0 +1,72 @@
+# arm7: a 7-DOF arm with the kinematics of the Franka Emika Panda, modified (Craig) DH as in
+# Franka's documentation (the flange, 0.107 m along link7's z, is not a frame here), and the
+# identified inertial parameters of
+#   C. Gaz, M. Cognetti, A. Oliva, P. Robuffo Giordano, A. De Luca, "Dynamic identification
+#   of the Franka Emika Panda robot with retrieval of feasible parameters using penalty-based
+#   optimization", IEEE Robotics and Automation Letters 4(4), 2019, pp. 4147-4154,
+#   supplementary material, tables VIII and IX (as in the authors' code,
+#   github.com/marcocognetti/FrankaEmikaPandaDynModel, DynPars2VREP.m),
+# i.e. masses, centres of mass in each link frame and inertias about the centre of mass
+# with link-frame axes. Friction is left out. These are one identification of one robot,
+# not Franka's data: arm7 is "Panda-like", a realistic 7-DOF test arm, not a Panda model.
+finemotion_robot: 1
+name: arm7
+source: "Panda modified DH (Franka docs); inertias: Gaz et al., IEEE RA-L 2019"
+convention: modified
+links:
+  - name: link1
+    joint: revolute
+    alpha: 0 deg
+    a: 0 m
+    d: 0.333 m
+    mass: 4.970684 kg
+    com: [3.875e-03, 2.081e-03, 0]
+    inertia: {xx: 7.0337e-01, xy: -1.3900e-04, xz: 6.7720e-03, yy: 7.0661e-01, yz: 1.9169e-02, zz: 9.1170e-03}
+  - name: link2
+    joint: revolute
+    alpha: -90 deg
+    a: 0 m
+    d: 0 m
+    mass: 0.646926 kg
+    com: [-3.141e-03, -2.872e-02, 3.495e-03]
+    inertia: {xx: 7.9620e-03, xy: -3.9250e-03, xz: 1.0254e-02, yy: 2.8110e-02, yz: 7.0400e-04, zz: 2.5995e-02}
+  - name: link3
+    joint: revolute
+    alpha: 90 deg
+    a: 0 m
+    d: 0.316 m
+    mass: 3.228604 kg
+    com: [2.7518e-02, 3.9252e-02, -6.6502e-02]
+    inertia: {xx: 3.7242e-02, xy: -4.7610e-03, xz: -1.1396e-02, yy: 3.6155e-02, yz: -1.2805e-02, zz: 1.0830e-02}
+  - name: link4
+    joint: revolute
+    alpha: 90 deg
+    a: 0.0825 m
+    d: 0 m
+    mass: 3.587895 kg
+    com: [-5.317e-02, 1.04419e-01, 2.7454e-02]
+    inertia: {xx: 2.5853e-02, xy: 7.7960e-03, xz: -1.3320e-03, yy: 1.9552e-02, yz: 8.6410e-03, zz: 2.8323e-02}
+  - name: link5
+    joint: revolute
+    alpha: -90 deg
+    a: -0.0825 m
+    d: 0.384 m
+    mass: 1.225946 kg
+    com: [-1.1953e-02, 4.1065e-02, -3.8437e-02]
+    inertia: {xx: 3.5549e-02, xy: -2.1170e-03, xz: -4.0370e-03, yy: 2.9474e-02, yz: 2.2900e-04, zz: 8.6270e-03}
+  - name: link6
+    joint: revolute
+    alpha: 90 deg
+    a: 0 m
+    d: 0 m
+    mass: 1.666555 kg
+    com: [6.0149e-02, -1.4117e-02, -1.0517e-02]
+    inertia: {xx: 1.9640e-03, xy: 1.0900e-04, xz: -1.1580e-03, yy: 4.3540e-03, yz: 3.4100e-04, zz: 5.4330e-03}
+  - name: link7
+    joint: revolute
+    alpha: 90 deg
+    a: 0.088 m
+    d: 0 m
+    mass: 7.35522e-01 kg
+    com: [1.0517e-02, -4.252e-03, 6.1597e-02]
+    inertia: {xx: 1.2516e-02, xy: -4.2800e-04, xz: -1.1960e-03, yy: 1.0027e-02, yz: -7.4100e-04, zz: 4.8150e-03}

@@ -1,0 +1,15 @@
+# Robot models: algorithms (property tests, closed forms), loaders, and the cross-check
+# against KDL (an independent implementation, tests and bench only).
+finemotion_add_test(control_test
+  SOURCES
+    free_body_test.cc
+    kdl_chain.cc
+    kdl_cross_test.cc
+    robot_dynamics_test.cc
+    robot_loader_test.cc
+  DEPS finemotion::control finemotion::kdl)
+
+# Its own binary: it replaces the global operator new to count allocations.
+finemotion_add_test(control_allocation_test
+  SOURCES allocation_test.cc
+  DEPS finemotion::control)

@@ -1,0 +1,84 @@
+// The real-time path allocates nothing: every Calc* call on a prepared RobotData, counted
+// by replacing the global operator new in this test binary (its own executable, so the
+// replacement touches no other test). MakeData and the loaders may allocate; they run
+// before counting starts.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "control/robot_dynamics.h"
+#include "control/robot_loader.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace finemotion::control {
+namespace {
+
+long CountAllocations(const auto& work) {
+  g_allocations = 0;
+  g_counting = true;
+  work();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+TEST(Allocation, CountingWorks) {
+  // The counter itself must see an allocation, or the zero below would prove nothing.
+  // (Through a volatile pointer: a new/delete pair may otherwise be elided.)
+  static int* volatile sink = nullptr;
+  EXPECT_GT(CountAllocations([] {
+              sink = new int(3);
+              delete sink;
+            }),
+            0);
+}
+
+TEST(Allocation, CalcCallsDoNotAllocate) {
+  for (const char* name : {"arm7", "puma560", "planar3r", "free", "free2d"}) {
+    const RobotModel model = LoadRobot(name);
+    RobotData data = MakeData(model);
+    // Fixed-size inputs, as a controller holds them: no heap on the caller's side either.
+    VectorX q = VectorX::Constant(model.nq, 0.3);
+    if (model.kind == RobotKind::kFreeBody) q.tail<4>() = Eigen::Vector4d(0.5, 0.5, 0.5, 0.5);
+    const VectorX v = VectorX::Constant(model.nv, -0.4);
+    const VectorX vdot = VectorX::Constant(model.nv, 0.2);
+    Jacobian J;
+    J.resize(6, model.nv);
+    Vector6 jdot_v;
+    VectorX q_next(model.nq);
+    const long count = CountAllocations([&] {
+      CalcJointSpaceModel(model, q, v, data);
+      CalcForwardKinematics(model, q, data);
+      CalcMassMatrix(model, data);
+      CalcBias(model, data, v);
+      CalcGravity(model, data);
+      CalcInverseDynamics(model, data, v, vdot);
+      CalcJacobian(model, data, model.tip_frame, Eigen::Vector3d(0.1, 0, 0.05), J);
+      jdot_v = CalcJacobianDotTimesV(model, data, model.tip_frame, Eigen::Vector3d::Zero(), v);
+      (void)CalcLinkPose(model, data, model.tip_frame);
+      IntegrateConfiguration(model, q, v, 1e-3, q_next);
+    });
+    EXPECT_EQ(count, 0) << name;
+    EXPECT_TRUE(data.mass_matrix.allFinite() && jdot_v.allFinite()) << name;
+  }
+}
+
+}  // namespace
+}  // namespace finemotion::control
