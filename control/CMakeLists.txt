@@ -11,9 +11,12 @@ configure_file(builtin_robots.cc.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_robots.c
 
 finemotion_add_library(control
   SOURCES
+    hybrid_controller.cc
+    operational_space.cc
     robot_dynamics.cc
     robot_loader.cc
     robot_model.cc
+    task_specification.cc
     urdf_loader.cc
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_robots.cc
   PUBLIC_DEPS finemotion::geometry finemotion::io Eigen3::Eigen

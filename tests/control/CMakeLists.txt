@@ -3,10 +3,13 @@
 finemotion_add_test(control_test
   SOURCES
     free_body_test.cc
+    hybrid_controller_test.cc
     kdl_chain.cc
     kdl_cross_test.cc
+    operational_space_test.cc
     robot_dynamics_test.cc
     robot_loader_test.cc
+    task_specification_test.cc
   DEPS finemotion::control finemotion::kdl)
 
 # Its own binary: it replaces the global operator new to count allocations.

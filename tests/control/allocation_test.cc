@@ -7,8 +7,11 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <new>
+#include <string>
 
+#include "control/hybrid_controller.h"
 #include "control/robot_dynamics.h"
 #include "control/robot_loader.h"
 
@@ -77,6 +80,51 @@ TEST(Allocation, CalcCallsDoNotAllocate) {
     });
     EXPECT_EQ(count, 0) << name;
     EXPECT_TRUE(data.mass_matrix.allFinite() && jdot_v.allFinite()) << name;
+  }
+}
+
+TEST(Allocation, HybridControllerStepDoesNotAllocate) {
+  // The whole control step: joint-space model, operational-space model at W, the move to O
+  // (eqs. 17–18), the task rules, the law, the null-space posture, the limits; also on the
+  // regularised path (PUMA wrist singularity, q5 = 0) and the fault path.
+  for (const char* name : {"arm7", "puma560", "planar3r", "free", "free2d"}) {
+    const RobotModel model = LoadRobot(name);
+    HybridControllerOptions options;
+    options.p_LW = Eigen::Vector3d(0.01, 0.02, 0);
+    options.max_joint_torque = VectorX::Constant(model.nv, 50.0);
+    if (model.kind == RobotKind::kTree) {
+      options.posture = VectorX::Zero(model.nq);
+      options.posture_kp = 5;
+    }
+    HybridController controller(model, options);
+    TaskSpecification task;
+    task.reference_point.p_LO0 = Eigen::Vector3d(0.0, 0.03, 0.0);
+    task.sigma_f = Eigen::Vector3d(1, 0, 1);
+    task.sigma_tau = Eigen::Vector3d(1, 1, 0);
+    task.force_frame.kind = FrameRule::Kind::kObjectFixed;
+    task.position.kind = VectorTrajectory::Kind::kMinimumJerk;
+    task.position.end = Eigen::Vector3d(0.1, 0.2, 0);
+    task.position.duration = 1;
+    task.force.start = Eigen::Vector3d(0, -5, 0);
+    controller.SetTask(task);
+    VectorX q = VectorX::Constant(model.nq, 0.3);
+    if (model.kind == RobotKind::kFreeBody) q.tail<4>() = Eigen::Vector4d(0.5, 0.5, 0.5, 0.5);
+    VectorX q_singular = q;
+    if (std::string(name) == "puma560") q_singular(4) = 0;
+    const VectorX v = VectorX::Constant(model.nv, -0.4);
+    Vector6 wrench = Vector6::Constant(0.5);
+    VectorX tau(model.nv);
+    Vector6 bad = wrench;
+    bad(0) = std::numeric_limits<double>::quiet_NaN();
+    const long count = CountAllocations([&] {
+      for (int k = 0; k < 10; ++k) controller.Step(k * 1e-3, q, v, wrench, tau);
+      controller.Step(0.02, q_singular, v, wrench, tau);
+      controller.Step(0.03, q, v, bad, tau);
+      controller.Reset();
+      controller.Step(0.04, q, v, wrench, tau);
+    });
+    EXPECT_EQ(count, 0) << name;
+    EXPECT_TRUE(tau.allFinite()) << name;
   }
 }
 

@@ -1,0 +1,340 @@
+#include "control/hybrid_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "geometry/demand.h"
+
+namespace finemotion::control {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+constexpr double kRotationTol = 1e-9;  // as for task frames: nine typed digits
+
+// x − x_d for the orientation: the rotation vector φ of R_WL R_WLdᵀ (the log map), in W,
+// so that R_WL = exp([φ]×) R_WLd. It is exact at any angle below π and, for small errors,
+// equals ½ Σ_i r_di × r_i (r_i, r_di the columns of R_WL, R_WLd), the instantaneous rotation
+// eqs. 12–15 work with; its rate is ω − ω_d to first order.
+Vector3d OrientationError(const Matrix3d& R_WL, const Matrix3d& R_WLd) {
+  const Eigen::AngleAxisd aa(Matrix3d(R_WL * R_WLd.transpose()));
+  return aa.angle() * aa.axis();
+}
+
+// Clips the norm of x to limit; true if it did.
+bool ClipNorm(Eigen::Ref<Vector3d> x, double limit) {
+  const double n = x.norm();
+  if (n <= limit) return false;
+  x *= limit / n;
+  return true;
+}
+
+template <int M>
+using Vec = Eigen::Matrix<double, M, 1>;
+template <int M>
+using Mat = Eigen::Matrix<double, M, M>;
+
+template <int M>
+Vec<M> Rows(const Vector6& x) {
+  if constexpr (M == 6) {
+    return x;
+  } else {
+    return Vec<M>(x(0), x(1), x(5));
+  }
+}
+
+template <int M>
+Mat<M> Rows(const Matrix6& x) {
+  if constexpr (M == 6) {
+    return x;
+  } else {
+    return PlanarBlock(x);
+  }
+}
+
+}  // namespace
+
+const char* ToString(HybridFault fault) {
+  switch (fault) {
+    case HybridFault::kNone: return "none";
+    case HybridFault::kNonFiniteInput: return "non-finite input";
+    case HybridFault::kNonFiniteCommand: return "non-finite command";
+    case HybridFault::kMassMatrixSingular: return "mass matrix not positive definite";
+  }
+  return "unknown";
+}
+
+std::string HybridStepSummary::BriefReport() const {
+  std::ostringstream out;
+  out << "fault: " << ToString(fault) << (holding ? " (holding)" : "")
+      << ", near_singular: " << (near_singular ? "yes" : "no") << " (pivot " << min_pivot
+      << "), |position error| " << pose_error.head<3>().norm() << " m, |rotation error| "
+      << pose_error.tail<3>().norm() << " rad" << (force_saturated ? ", force saturated" : "")
+      << (integrator_clamped ? ", integrator clamped" : "")
+      << (torque_saturated ? ", torque saturated" : "");
+  return out.str();
+}
+
+bool HybridControllerOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  if (!(control_period > 0 && std::isfinite(control_period))) {
+    return fail("control_period must be positive and finite (s)");
+  }
+  if (!p_LW.allFinite()) return fail("p_LW has a non-finite value");
+  if (!p_LS.allFinite()) return fail("p_LS has a non-finite value");
+  if (!R_LS.allFinite() ||
+      (R_LS.transpose() * R_LS - Matrix3d::Identity()).cwiseAbs().maxCoeff() > kRotationTol ||
+      std::abs(R_LS.determinant() - 1) > kRotationTol) {
+    return fail("R_LS is not a rotation");
+  }
+  const std::pair<const char*, double> non_negative[] = {
+      {"kp_position", kp_position},
+      {"kv_position", kv_position},
+      {"kp_orientation", kp_orientation},
+      {"kv_orientation", kv_orientation},
+      {"force_kp", force_kp},
+      {"force_ki", force_ki},
+      {"moment_kp", moment_kp},
+      {"moment_ki", moment_ki},
+      {"force_integral_limit", force_integral_limit},
+      {"moment_integral_limit", moment_integral_limit},
+      {"max_force", max_force},
+      {"max_moment", max_moment},
+      {"kvf_force", kvf_force},
+      {"kvf_moment", kvf_moment},
+      {"posture_kp", posture_kp},
+      {"posture_kv", posture_kv},
+  };
+  for (const auto& [name, value] : non_negative) {
+    if (!(value >= 0 && std::isfinite(value))) {
+      return fail(std::string(name) + " must be finite and non-negative, got " +
+                  std::to_string(value));
+    }
+  }
+  for (int i = 0; i < max_joint_torque.size(); ++i) {
+    if (!(max_joint_torque(i) > 0)) {  // +inf allowed: no limit on that joint
+      return fail("max_joint_torque[" + std::to_string(i) + "] must be positive");
+    }
+  }
+  if (!posture.allFinite()) return fail("posture has a non-finite value");
+  return operational_space.IsValid(why);
+}
+
+HybridController::HybridController(RobotModel model_estimate, HybridControllerOptions options)
+    : model_(std::move(model_estimate)), options_(std::move(options)) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw std::invalid_argument("HybridControllerOptions: " + why);
+  if (model_.nv > kMaxDof || model_.nv < 1) {
+    throw std::invalid_argument("HybridController: model " + model_.name + " has " +
+                                std::to_string(model_.nv) + " velocities (1 to kMaxDof)");
+  }
+  frame_ = options_.frame < 0 ? model_.tip_frame : options_.frame;
+  if (frame_ >= static_cast<int>(model_.frames.size()) || model_.frames[frame_].body < 0) {
+    throw std::invalid_argument("HybridControllerOptions.frame: " + std::to_string(frame_) +
+                                " is not a moving link of " + model_.name);
+  }
+  if (options_.max_joint_torque.size() != 0 && options_.max_joint_torque.size() != model_.nv) {
+    throw std::invalid_argument("HybridControllerOptions.max_joint_torque has " +
+                                std::to_string(options_.max_joint_torque.size()) + " values; " +
+                                model_.name + " needs " + std::to_string(model_.nv));
+  }
+  if (options_.posture.size() != 0 &&
+      (options_.posture.size() != model_.nq || model_.kind != RobotKind::kTree)) {
+    throw std::invalid_argument(
+        "HybridControllerOptions.posture has " + std::to_string(options_.posture.size()) +
+        " values; " + model_.name + " takes " +
+        (model_.kind == RobotKind::kTree ? std::to_string(model_.nq) : std::string("none")));
+  }
+  data_ = MakeData(model_);
+  os_ = MakeOperationalSpaceModel(model_);
+  tau_.setZero(model_.nv);
+  last_safe_tau_.setZero(model_.nv);
+  scratch_.setZero(model_.nv);
+  summary_.command.setZero(model_.TaskDimension());
+}
+
+void HybridController::SetTask(const TaskSpecification& task) {
+  ValidateTaskSpecification(task, model_.planar);
+  task_ = task;
+  has_task_ = true;
+  integral_.setZero();
+}
+
+void HybridController::Reset() {
+  fault_ = HybridFault::kNone;
+  last_safe_tau_.setZero(model_.nv);
+  integral_.setZero();
+  summary_ = HybridStepSummary{};
+  summary_.command.setZero(model_.TaskDimension());
+}
+
+const HybridStepSummary& HybridController::Hold(HybridFault fault,
+                                                Eigen::Ref<Eigen::VectorXd> tau) {
+  if (fault_ == HybridFault::kNone) fault_ = fault;
+  summary_.fault = fault_;
+  summary_.holding = true;
+  tau = last_safe_tau_;
+  return summary_;
+}
+
+template <int M>
+void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_star_a,
+                                      const Vector6& f_star_s) {
+  const Mat<M> lambda = os_.lambda;
+  const Mat<M> omega = Rows<M>(setpoint_.omega);
+  const Mat<M> omega_tilde = Rows<M>(setpoint_.omega_tilde);
+  const Vec<M> fm = Rows<M>(f_star_m);
+  const Vec<M> fa = Rows<M>(f_star_a);
+  const Vec<M> fs = Rows<M>(f_star_s);
+  const Vec<M> mu = os_.mu;
+  const Vec<M> p = os_.p;
+  // Eq. 14 as written: F = Λ Ω F*_m + Ω̃ F*_a + Ω̃ Λ F*_s + μ + p.
+  const Vec<M> F = lambda * (omega * fm) + omega_tilde * (fa + lambda * fs) + mu + p;
+  summary_.command = F;
+  tau_.noalias() = os_.J.transpose() * summary_.command;  // eq. 16
+}
+
+const HybridStepSummary& HybridController::Step(double t,
+                                                const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                const Eigen::Ref<const Eigen::VectorXd>& v,
+                                                const Vector6& wrench_S,
+                                                Eigen::Ref<Eigen::VectorXd> tau) {
+  if (!has_task_) throw std::invalid_argument("HybridController::Step: no task (SetTask first)");
+  if (q.size() != model_.nq || v.size() != model_.nv || tau.size() != model_.nv) {
+    throw std::invalid_argument("HybridController::Step: " + model_.name + " needs q of " +
+                                std::to_string(model_.nq) + ", q̇ and tau of " +
+                                std::to_string(model_.nv) + " values");
+  }
+  summary_.holding = false;
+  if (fault_ != HybridFault::kNone) return Hold(fault_, tau);
+  if (!std::isfinite(t) || !q.allFinite() || !v.allFinite() || !wrench_S.allFinite()) {
+    return Hold(HybridFault::kNonFiniteInput, tau);
+  }
+  const HybridControllerOptions& o = options_;
+
+  CalcJointSpaceModel(model_, q, v, data_);
+  const Eigen::Isometry3d X_WL = CalcLinkPose(model_, data_, frame_);
+  EvaluateTask(task_, t, X_WL, setpoint_);
+  // At W, then moved to O in place (eqs. 17–18: no new dynamics evaluation, no copy).
+  CalcOperationalSpaceModel(model_, data_, frame_, o.p_LW, v, o.operational_space, os_);
+  if (os_.status == OperationalSpaceStatus::kMassMatrixSingular) {
+    return Hold(HybridFault::kMassMatrixSingular, tau);
+  }
+  MoveReferencePoint(os_, setpoint_.p_WO, os_);
+  summary_.near_singular = os_.status == OperationalSpaceStatus::kNearSingular;
+  summary_.min_pivot = os_.min_pivot;
+  summary_.p_WO = setpoint_.p_WO;
+
+  // The twist of O in 6-D (a planar model fills vx, vy, ωz).
+  Vector6 xdot = Vector6::Zero();
+  if (os_.dim == 6) {
+    xdot = os_.twist;
+  } else {
+    xdot << os_.twist(0), os_.twist(1), 0, 0, 0, os_.twist(2);
+  }
+
+  // F*_m, eq. 15.
+  const VectorSample& pd = setpoint_.position;
+  Vector6& err = summary_.pose_error;
+  err.head<3>() = setpoint_.p_WO - pd.value;
+  err.tail<3>() = OrientationError(X_WL.linear(), setpoint_.R_WLd);
+  Vector6 f_star_m;
+  f_star_m.head<3>() =
+      pd.acceleration - o.kp_position * err.head<3>() - o.kv_position * (xdot.head<3>() - pd.rate);
+  f_star_m.tail<3>() = setpoint_.alpha_d - o.kp_orientation * err.tail<3>() -
+                       o.kv_orientation * (xdot.tail<3>() - setpoint_.w_d);
+
+  // The sensed wrench, from (S, in S) to (O, in W): f_W = R_WS f_S, m_O = R_WS m_S +
+  // (p_WS − p_WO) × f_W.
+  const Matrix3d R_WS = X_WL.linear() * o.R_LS;
+  const Vector3d p_WS = X_WL * o.p_LS;
+  Vector6& ws = summary_.sensed_wrench_O;
+  ws.head<3>() = R_WS * wrench_S.head<3>();
+  ws.tail<3>() = R_WS * wrench_S.tail<3>() + (p_WS - setpoint_.p_WO).cross(Vector3d(ws.head<3>()));
+
+  // F*_a = w_D + k_p e + k_i ∫ Ω̃ e dt (PI on the wrench error e in the force directions),
+  // with conditional integration (the integrator holds while the output is saturated and
+  // the error would push it further) and a clamp on k_i ∫ (anti-windup).
+  Vector6 w_D;
+  w_D << setpoint_.f_D, setpoint_.m_D;
+  const Vector6 e = setpoint_.omega_tilde * (w_D - ws);
+  const double h = o.control_period;
+  summary_.integrator_clamped = false;
+  summary_.force_saturated = false;
+  Vector6 f_star_a;
+  const double kp[2] = {o.force_kp, o.moment_kp};
+  const double ki[2] = {o.force_ki, o.moment_ki};
+  const double integral_limit[2] = {o.force_integral_limit, o.moment_integral_limit};
+  const double max_out[2] = {o.max_force, o.max_moment};
+  for (int part = 0; part < 2; ++part) {
+    const auto e3 = e.segment<3>(3 * part);
+    const Vector3d wd = w_D.segment<3>(3 * part);
+    const Vector3d held = integral_.segment<3>(3 * part);
+    Vector3d trial = held + h * e3;
+    if (ki[part] > 0) {
+      Vector3d ki_trial = ki[part] * trial;
+      if (ClipNorm(ki_trial, integral_limit[part])) summary_.integrator_clamped = true;
+      trial = ki_trial / ki[part];
+    }
+    auto output = [&](const Vector3d& integral) -> Vector3d {
+      return wd + kp[part] * e3 + ki[part] * integral;
+    };
+    // Only the force-direction part Ω̃ F*_a acts; saturate that part.
+    const Matrix3d P = setpoint_.omega_tilde.block<3, 3>(3 * part, 3 * part);
+    Vector3d out = P * output(trial);
+    if (out.norm() > max_out[part] && e3.dot(trial - held) > 0) {
+      trial = held;  // conditional integration: do not wind up into the saturation
+      summary_.integrator_clamped = true;
+      out = P * output(trial);
+    }
+    if (ClipNorm(out, max_out[part])) summary_.force_saturated = true;
+    integral_.segment<3>(3 * part) = trial;
+    // Keep the position-direction part of F*_a as computed (Ω̃ removes it anyway).
+    f_star_a.segment<3>(3 * part) = output(trial) - P * output(trial) + out;
+  }
+
+  // F*_s = −k_vf ẋ.
+  Vector6 f_star_s;
+  f_star_s << -o.kvf_force * xdot.head<3>(), -o.kvf_moment * xdot.tail<3>();
+
+  if (os_.dim == 6) {
+    ComputeCommand<6>(f_star_m, f_star_a, f_star_s);
+  } else {
+    ComputeCommand<3>(f_star_m, f_star_a, f_star_s);
+  }
+
+  // The posture of a redundant arm, in the null space of the task.
+  if (model_.kind == RobotKind::kTree && model_.nv > os_.dim &&
+      (o.posture_kv > 0 || (o.posture_kp > 0 && o.posture.size() != 0))) {
+    VectorX qdd0 = -o.posture_kv * v;
+    if (o.posture.size() != 0) qdd0.noalias() -= o.posture_kp * (q - o.posture);
+    scratch_.noalias() = data_.mass_matrix * qdd0;
+    ProjectToNullSpace(os_, scratch_, scratch_);
+    tau_ += scratch_;
+  }
+
+  summary_.torque_saturated = false;
+  if (o.max_joint_torque.size() != 0) {
+    for (int i = 0; i < model_.nv; ++i) {
+      const double limit = o.max_joint_torque(i);
+      if (std::abs(tau_(i)) > limit) {
+        tau_(i) = std::clamp(tau_(i), -limit, limit);
+        summary_.torque_saturated = true;
+      }
+    }
+  }
+  if (!tau_.allFinite()) return Hold(HybridFault::kNonFiniteCommand, tau);
+  last_safe_tau_ = tau_;
+  tau = tau_;
+  summary_.fault = HybridFault::kNone;
+  return summary_;
+}
+
+}  // namespace finemotion::control
