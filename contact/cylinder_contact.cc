@@ -377,12 +377,7 @@ std::vector<ContactPoint> FindRoundHoleContacts(const geometry::Peg& peg,
   Query query;
   query.hole = MakeHoleModel(hole);
   query.margin = margin;
-  query.peg.radius = peg.radius;
-  query.peg.length = peg.length;
-  query.peg.c = X_HP.translation();
-  query.peg.u = X_HP.linear().col(0);
-  query.peg.v = X_HP.linear().col(1);
-  query.peg.a = X_HP.linear().col(2);
+  query.peg = MakePegModel(peg.radius, peg.length, X_HP);
 
   std::vector<ContactPoint> contacts;
   // The hole part lies in z <= 0: a peg whose lowest point is a margin above has no contact.

@@ -277,12 +277,7 @@ std::vector<ContactPoint> FindDiscPlateContacts(const geometry::Peg& peg,
   query.plate.radius = plate.radius;
   query.plate.depth = plate.depth;
   query.margin = margin;
-  query.peg.radius = peg.radius;
-  query.peg.length = peg.length;
-  query.peg.c = X_HP.translation();
-  query.peg.u = X_HP.linear().col(0);
-  query.peg.v = X_HP.linear().col(1);
-  query.peg.a = X_HP.linear().col(2);
+  query.peg = MakePegModel(peg.radius, peg.length, X_HP);
 
   std::vector<ContactPoint> contacts;
   // The plate lies in -depth <= z <= 0: a peg a margin above or below that slab has no contact.

@@ -9,6 +9,7 @@
 // Not installed, not part of the public API: names and signatures may change freely.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -66,6 +67,18 @@ struct PegModel {
   Eigen::Vector3d v = Eigen::Vector3d::UnitY();  // peg y axis, in H
   Eigen::Vector3d a = Eigen::Vector3d::UnitZ();  // peg axis, in H
 };
+
+// The peg's sizes and its frame's axes at X_HP, in H.
+inline PegModel MakePegModel(double radius, double length, const Eigen::Isometry3d& X_HP) {
+  PegModel peg;
+  peg.radius = radius;
+  peg.length = length;
+  peg.c = X_HP.translation();
+  peg.u = X_HP.linear().col(0);
+  peg.v = X_HP.linear().col(1);
+  peg.a = X_HP.linear().col(2);
+  return peg;
+}
 
 // A rim: q(psi) = centre + radius (u cos psi + v sin psi).
 struct Rim {
