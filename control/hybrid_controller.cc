@@ -198,7 +198,7 @@ void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_
   // Eq. 14 as written: F = Λ Ω F*_m + Ω̃ F*_a + Ω̃ Λ F*_s + μ + p.
   const Vec<M> F = lambda * (omega * fm) + omega_tilde * (fa + lambda * fs) + mu + p;
   summary_.command = F;
-  tau_.noalias() = os_.J.transpose() * summary_.command;  // eq. 16
+  tau_.noalias() = os_.J.transpose().lazyProduct(summary_.command);  // eq. 16
 }
 
 const HybridStepSummary& HybridController::Step(double t,
@@ -315,7 +315,7 @@ const HybridStepSummary& HybridController::Step(double t,
       (o.posture_kv > 0 || (o.posture_kp > 0 && o.posture.size() != 0))) {
     VectorX qdd0 = -o.posture_kv * v;
     if (o.posture.size() != 0) qdd0.noalias() -= o.posture_kp * (q - o.posture);
-    scratch_.noalias() = data_.mass_matrix * qdd0;
+    scratch_.noalias() = data_.mass_matrix.lazyProduct(qdd0);
     ProjectToNullSpace(os_, scratch_, scratch_);
     tau_ += scratch_;
   }

@@ -70,7 +70,16 @@ void InverseFromCholesky(const Mat<M>& R, Mat<M>& C_inv) {
       X(i, j) = s * inv_diag(i);
     }
   }
-  C_inv.noalias() = X.transpose().template triangularView<Eigen::Upper>() * X;
+  // C⁻¹(i, j) = Σ_{k ≥ max(i, j)} X(k, i) X(k, j), one triangle then mirrored. (A
+  // triangularView product here would run Eigen's blocked GEMM kernel, slower at M ≤ 6.)
+  for (int j = 0; j < M; ++j) {
+    for (int i = j; i < M; ++i) {
+      double s = 0;
+      for (int k = i; k < M; ++k) s += X(k, i) * X(k, j);
+      C_inv(i, j) = s;
+      C_inv(j, i) = s;
+    }
+  }
 }
 
 // In place: A (n × n, lower part read) → L, A = L Lᵀ. False when A is not positive definite.
@@ -101,7 +110,10 @@ void CalcTaskModel(const VectorX& b, const VectorX& g, const Eigen::Ref<const Ei
                    const OperationalSpaceOptions& options, OperationalSpaceModel& os) {
   const int n = os.nv;
   // Z = L⁻¹ [J0ᵀ  b  g], by forward substitution, row by row (rows are short: M + 2).
-  Eigen::Matrix<double, kMaxDof, M + 2, Eigen::RowMajor> Z;
+  // Z is kMaxDof rows with zeros below n, so that the Gram matrix below is a product of
+  // fixed sizes (unrolled and vectorised; a dynamic depth makes Eigen loop per entry).
+  Eigen::Matrix<double, kMaxDof, M + 2, Eigen::RowMajor> Z =
+      Eigen::Matrix<double, kMaxDof, M + 2, Eigen::RowMajor>::Zero();
   for (int i = 0; i < n; ++i) {
     Eigen::Matrix<double, 1, M + 2> row;
     row.template head<M>() = os.J.col(i).transpose();
@@ -110,8 +122,8 @@ void CalcTaskModel(const VectorX& b, const VectorX& g, const Eigen::Ref<const Ei
     for (int k = 0; k < i; ++k) row -= os.L(i, k) * Z.row(k);
     Z.row(i) = row / os.L(i, i);
   }
-  // Coefficient-based product: the depth n ≤ 12 is far too small for a blocked GEMM.
-  const Eigen::Matrix<double, M + 2, M + 2> G = Z.topRows(n).transpose().lazyProduct(Z.topRows(n));
+  // Coefficient-based product: the depth kMaxDof is far too small for a blocked GEMM.
+  const Eigen::Matrix<double, M + 2, M + 2> G = Z.transpose().lazyProduct(Z);
   const Mat<M> lambda_inv = G.template topLeftCorner<M, M>();
   const Vec<M> ja_b = G.template block<M, 1>(0, M);      // J0 A⁻¹ b
   const Vec<M> ja_g = G.template block<M, 1>(0, M + 1);  // J0 A⁻¹ g
@@ -151,7 +163,7 @@ void CalcTaskModel(const VectorX& b, const VectorX& g, const Eigen::Ref<const Ei
   os.lambda = lambda;
   os.mu = lambda * (ja_b - jdot_v);
   os.p = lambda * ja_g;
-  os.twist.noalias() = os.J * v;
+  os.twist.noalias() = os.J.lazyProduct(v);
 }
 
 void ZeroOutputs(OperationalSpaceModel& os) {
@@ -222,10 +234,11 @@ void CalcOperationalSpaceModel(const RobotModel& model, RobotData& data, int fra
             "OperationalSpaceModel was made for another model");
   FM_DEMAND(data.nv == model.nv, "RobotData was made for another model");
   Jacobian J6;
-  CalcJacobian(model, data, frame, p_LP, J6);  // checks frame and point
-  const Vector6 jdot_v6 = CalcJacobianDotTimesV(model, data, frame, p_LP, v);  // checks v
-  CalcOperationalSpaceModel(J6, jdot_v6, CalcLinkPose(model, data, frame) * p_LP, data.mass_matrix,
-                            data.bias, data.gravity, v, options, os);
+  Vector6 jdot_v6;
+  Eigen::Vector3d p_WP;
+  CalcPointKinematics(model, data, frame, p_LP, v, J6, jdot_v6, p_WP);  // checks its arguments
+  CalcOperationalSpaceModel(J6, jdot_v6, p_WP, data.mass_matrix, data.bias, data.gravity, v,
+                            options, os);
 }
 
 void CalcOperationalSpaceModel(const Jacobian& J0, const Vector6& jdot_v,
@@ -241,7 +254,7 @@ void CalcOperationalSpaceModel(const Jacobian& J0, const Vector6& jdot_v,
   if (!FactorMassMatrix(A, os.L)) {
     os.status = OperationalSpaceStatus::kMassMatrixSingular;
     ZeroOutputs(os);
-    os.twist.noalias() = os.J * v;
+    os.twist.noalias() = os.J.lazyProduct(v);
     return;
   }
   if (os.dim == 6) {
@@ -341,9 +354,11 @@ void ProjectToNullSpace(const OperationalSpaceModel& os,
     for (int k = 0; k < i; ++k) s -= os.L(i, k) * z(k);
     z(i) = s / os.L(i, i);
   }
-  const TaskVector task = os.lambda * (os.Y.transpose() * z);
+  // Coefficient-based products: at these sizes Eigen's GEMV kernel costs more than the sums.
+  const TaskVector yz = os.Y.transpose().lazyProduct(z);
+  const TaskVector task = os.lambda.lazyProduct(yz);
   VectorX result = tau0;
-  result.noalias() -= os.J.transpose() * task;
+  result.noalias() -= os.J.transpose().lazyProduct(task);
   tau_null = result;
 }
 

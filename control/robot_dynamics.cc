@@ -311,65 +311,53 @@ Eigen::Isometry3d CalcLinkPose(const RobotModel& model, const RobotData& data, i
   return X_WL;
 }
 
-void CalcJacobian(const RobotModel& model, const RobotData& data, int frame,
-                  const Eigen::Vector3d& p_LP, Jacobian& J) {
-  CheckFrame(model, frame);
-  if (!p_LP.allFinite()) throw std::invalid_argument("point: non-finite value");
-  J.setZero(6, model.nv);
-  const LinkFrame& link = model.frames[frame];
-  if (link.body < 0) return;  // a frame fixed to the base does not move
-  DemandKinematics(data);
-  const Vector3d p_BP = link.p_BL + link.R_BL * p_LP;
-  const Vector3d p_WP = data.p_WB[link.body] + data.R_WB[link.body] * p_BP;
-  if (model.kind == RobotKind::kFreeBody) {
-    J.block<3, 3>(0, 0).setIdentity();
-    J.block<3, 3>(0, 3) = -Skew(p_WP - data.p_WB[0]);
-    J.block<3, 3>(3, 3).setIdentity();
-    return;
-  }
-  for (int j = link.body; j >= 0; j = model.bodies[j].parent) {
-    const Vector3d z = data.R_WB[j].col(2);
-    if (model.bodies[j].type == JointType::kRevolute) {
-      J.col(j) << z.cross(p_WP - data.p_WB[j]), z;
-    } else {
-      J.col(j) << z, Vector3d::Zero();
-    }
-  }
-}
+namespace {
 
-Vector6 CalcJacobianDotTimesV(const RobotModel& model, RobotData& data, int frame,
-                              const Eigen::Vector3d& p_LP,
-                              const Eigen::Ref<const Eigen::VectorXd>& v) {
-  CheckFrame(model, frame);
-  CheckVector(v, model.nv, "v", model);
-  if (!p_LP.allFinite()) throw std::invalid_argument("point: non-finite value");
-  Vector6 result = Vector6::Zero();
-  const LinkFrame& link = model.frames[frame];
-  if (link.body < 0) return result;
-  DemandKinematics(data);
-  const Vector3d p_BP = link.p_BL + link.R_BL * p_LP;
-  const Vector3d p_WP = data.p_WB[link.body] + data.R_WB[link.body] * p_BP;
+// J0 and J̇0 v at P in one walk along the link's ancestors (either output may be null): the
+// world-frame recursion keeps ω, α (angular velocity and acceleration of the body) and the
+// velocity and acceleration of its origin, all with v̇ = 0; J's columns come from the same
+// axes and origins. Arguments are checked by the callers.
+void PointKinematics(const RobotModel& model, const RobotData& data, const LinkFrame& link,
+                     const Vector3d& p_WP, const double* v, Jacobian* J, Vector6* jdot_v) {
+  if (J != nullptr) J->setZero(6, model.nv);
+  if (jdot_v != nullptr) jdot_v->setZero();
+  if (link.body < 0) return;  // a frame fixed to the base does not move
   if (model.kind == RobotKind::kFreeBody) {
-    const Vector3d w = v.tail<3>();
-    result.head<3>() = w.cross(w.cross(p_WP - data.p_WB[0]));
-    return result;
+    const Vector3d r = p_WP - data.p_WB[0];
+    if (J != nullptr) {
+      J->block<3, 3>(0, 0).setIdentity();
+      J->block<3, 3>(0, 3) = -Skew(r);
+      J->block<3, 3>(3, 3).setIdentity();
+    }
+    if (jdot_v != nullptr) {
+      const Vector3d w(v[3], v[4], v[5]);
+      jdot_v->head<3>() = w.cross(w.cross(r));
+    }
+    return;
   }
   // The ancestors of the link's body, root first.
   std::array<int, kMaxDof> path{};
   int count = 0;
   for (int j = link.body; j >= 0; j = model.bodies[j].parent) path[count++] = j;
-  // World-frame recursion: ω, α (angular velocity and acceleration of the body) and the
-  // velocity and acceleration of its origin, all with v̇ = 0.
   Vector3d w = Vector3d::Zero(), dw = Vector3d::Zero(), o = Vector3d::Zero(), vo = Vector3d::Zero(),
            ao = Vector3d::Zero();
   for (int k = count - 1; k >= 0; --k) {
     const int j = path[k];
     const Vector3d z = data.R_WB[j].col(2);
+    const bool revolute = model.bodies[j].type == JointType::kRevolute;
+    if (J != nullptr) {
+      if (revolute) {
+        J->col(j) << z.cross(p_WP - data.p_WB[j]), z;
+      } else {
+        J->col(j) << z, Vector3d::Zero();
+      }
+    }
+    if (jdot_v == nullptr) continue;
     const Vector3d r = data.p_WB[j] - o;
     ao += dw.cross(r) + w.cross(w.cross(r));
     vo += w.cross(r);
-    const double qd = v(j);
-    if (model.bodies[j].type == JointType::kRevolute) {
+    const double qd = v[j];
+    if (revolute) {
       dw += w.cross(z) * qd;  // the axis turns with the parent
       w += z * qd;
     } else {
@@ -378,9 +366,47 @@ Vector6 CalcJacobianDotTimesV(const RobotModel& model, RobotData& data, int fram
     }
     o = data.p_WB[j];
   }
-  const Vector3d r = p_WP - o;
-  result << ao + dw.cross(r) + w.cross(w.cross(r)), dw;
+  if (jdot_v != nullptr) {
+    const Vector3d r = p_WP - o;
+    *jdot_v << ao + dw.cross(r) + w.cross(w.cross(r)), dw;
+  }
+}
+
+// P in W, after the checks every point query makes.
+Vector3d CheckedPoint(const RobotModel& model, const RobotData& data, int frame,
+                      const Vector3d& p_LP) {
+  CheckFrame(model, frame);
+  if (!p_LP.allFinite()) throw std::invalid_argument("point: non-finite value");
+  const LinkFrame& link = model.frames[frame];
+  if (link.body < 0) return link.p_BL + link.R_BL * p_LP;
+  DemandKinematics(data);
+  return data.p_WB[link.body] + data.R_WB[link.body] * (link.p_BL + link.R_BL * p_LP);
+}
+
+}  // namespace
+
+void CalcJacobian(const RobotModel& model, const RobotData& data, int frame,
+                  const Eigen::Vector3d& p_LP, Jacobian& J) {
+  const Vector3d p_WP = CheckedPoint(model, data, frame, p_LP);
+  PointKinematics(model, data, model.frames[frame], p_WP, nullptr, &J, nullptr);
+}
+
+Vector6 CalcJacobianDotTimesV(const RobotModel& model, RobotData& data, int frame,
+                              const Eigen::Vector3d& p_LP,
+                              const Eigen::Ref<const Eigen::VectorXd>& v) {
+  const Vector3d p_WP = CheckedPoint(model, data, frame, p_LP);
+  CheckVector(v, model.nv, "v", model);
+  Vector6 result;
+  PointKinematics(model, data, model.frames[frame], p_WP, v.data(), nullptr, &result);
   return result;
+}
+
+void CalcPointKinematics(const RobotModel& model, const RobotData& data, int frame,
+                         const Eigen::Vector3d& p_LP, const Eigen::Ref<const Eigen::VectorXd>& v,
+                         Jacobian& J, Vector6& jdot_v, Eigen::Vector3d& p_WP) {
+  p_WP = CheckedPoint(model, data, frame, p_LP);
+  CheckVector(v, model.nv, "v", model);
+  PointKinematics(model, data, model.frames[frame], p_WP, v.data(), &J, &jdot_v);
 }
 
 void CalcMassMatrix(const RobotModel& model, RobotData& data) {

@@ -66,6 +66,12 @@ Vector6 CalcJacobianDotTimesV(const RobotModel& model, RobotData& data, int fram
                               const Eigen::Vector3d& p_LP,
                               const Eigen::Ref<const Eigen::VectorXd>& v);
 
+// J0, J̇0 v and P in W in one pass (what a controller needs each step; the same results as
+// CalcJacobian, CalcJacobianDotTimesV and CalcLinkPose(…) * p_LP).
+void CalcPointKinematics(const RobotModel& model, const RobotData& data, int frame,
+                         const Eigen::Vector3d& p_LP, const Eigen::Ref<const Eigen::VectorXd>& v,
+                         Jacobian& J, Vector6& jdot_v, Eigen::Vector3d& p_WP);
+
 // A(q) into data.mass_matrix (CRBA; after CalcForwardKinematics).
 void CalcMassMatrix(const RobotModel& model, RobotData& data);
 // b(q, v) into data.bias: RNEA with v̇ = 0 and no gravity (after CalcForwardKinematics).
