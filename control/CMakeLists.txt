@@ -13,6 +13,9 @@ finemotion_add_library(control
   SOURCES
     hybrid_controller.cc
     operational_space.cc
+    plan.cc
+    plan_executor.cc
+    plan_file.cc
     robot_dynamics.cc
     robot_loader.cc
     robot_model.cc
@@ -20,6 +23,7 @@ finemotion_add_library(control
     urdf_loader.cc
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_robots.cc
   PUBLIC_DEPS finemotion::geometry finemotion::io Eigen3::Eigen
-  # yaml-cpp for the DH files (through io/detail/yaml_reader.h), urdfdom for URDF: both stay
-  # out of the public headers.
-  PRIVATE_DEPS yaml-cpp urdfdom::urdfdom_model)
+  # yaml-cpp for the DH files (through io/detail/yaml_reader.h), urdfdom for URDF, nlohmann-json
+  # for plan files (control/plan_file.cc, through io/detail/json.h): all stay out of the public
+  # headers.
+  PRIVATE_DEPS yaml-cpp urdfdom::urdfdom_model nlohmann_json::nlohmann_json)

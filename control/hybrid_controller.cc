@@ -129,35 +129,45 @@ bool HybridControllerOptions::IsValid(std::string* why) const {
 
 HybridController::HybridController(RobotModel model_estimate, HybridControllerOptions options)
     : model_(std::move(model_estimate)), options_(std::move(options)) {
-  std::string why;
-  if (!options_.IsValid(&why)) throw std::invalid_argument("HybridControllerOptions: " + why);
   if (model_.nv > kMaxDof || model_.nv < 1) {
     throw std::invalid_argument("HybridController: model " + model_.name + " has " +
                                 std::to_string(model_.nv) + " velocities (1 to kMaxDof)");
   }
-  frame_ = options_.frame < 0 ? model_.tip_frame : options_.frame;
-  if (frame_ >= static_cast<int>(model_.frames.size()) || model_.frames[frame_].body < 0) {
-    throw std::invalid_argument("HybridControllerOptions.frame: " + std::to_string(frame_) +
-                                " is not a moving link of " + model_.name);
-  }
-  if (options_.max_joint_torque.size() != 0 && options_.max_joint_torque.size() != model_.nv) {
-    throw std::invalid_argument("HybridControllerOptions.max_joint_torque has " +
-                                std::to_string(options_.max_joint_torque.size()) + " values; " +
-                                model_.name + " needs " + std::to_string(model_.nv));
-  }
-  if (options_.posture.size() != 0 &&
-      (options_.posture.size() != model_.nq || model_.kind != RobotKind::kTree)) {
-    throw std::invalid_argument(
-        "HybridControllerOptions.posture has " + std::to_string(options_.posture.size()) +
-        " values; " + model_.name + " takes " +
-        (model_.kind == RobotKind::kTree ? std::to_string(model_.nq) : std::string("none")));
-  }
+  frame_ = CheckOptions(options_);
   data_ = MakeData(model_);
   os_ = MakeOperationalSpaceModel(model_);
   tau_.setZero(model_.nv);
   last_safe_tau_.setZero(model_.nv);
   scratch_.setZero(model_.nv);
   summary_.command.setZero(model_.TaskDimension());
+}
+
+int HybridController::CheckOptions(const HybridControllerOptions& options) const {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("HybridControllerOptions: " + why);
+  const int frame = options.frame < 0 ? model_.tip_frame : options.frame;
+  if (frame >= static_cast<int>(model_.frames.size()) || model_.frames[frame].body < 0) {
+    throw std::invalid_argument("HybridControllerOptions.frame: " + std::to_string(frame) +
+                                " is not a moving link of " + model_.name);
+  }
+  if (options.max_joint_torque.size() != 0 && options.max_joint_torque.size() != model_.nv) {
+    throw std::invalid_argument("HybridControllerOptions.max_joint_torque has " +
+                                std::to_string(options.max_joint_torque.size()) + " values; " +
+                                model_.name + " needs " + std::to_string(model_.nv));
+  }
+  if (options.posture.size() != 0 &&
+      (options.posture.size() != model_.nq || model_.kind != RobotKind::kTree)) {
+    throw std::invalid_argument(
+        "HybridControllerOptions.posture has " + std::to_string(options.posture.size()) +
+        " values; " + model_.name + " takes " +
+        (model_.kind == RobotKind::kTree ? std::to_string(model_.nq) : std::string("none")));
+  }
+  return frame;
+}
+
+void HybridController::SetOptions(HybridControllerOptions options) {
+  frame_ = CheckOptions(options);
+  options_ = std::move(options);
 }
 
 void HybridController::SetTask(const TaskSpecification& task) {

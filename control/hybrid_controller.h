@@ -114,10 +114,16 @@ class HybridController {
                                 const Eigen::Ref<const Eigen::VectorXd>& v, const Vector6& wrench_S,
                                 Eigen::Ref<Eigen::VectorXd> tau);
 
+  // Replaces the options (gains, limits, sensor frame…) between steps, e.g. at a phase change
+  // of a plan; the force integrator, the fault latch and the held command are kept. Throws
+  // std::invalid_argument as the constructor does.
+  void SetOptions(HybridControllerOptions options);
+
   // Clears the fault latch, the held command (to zero) and the force integrator.
   void Reset();
 
   HybridFault fault() const { return fault_; }
+  const HybridStepSummary& summary() const { return summary_; }  // of the last Step
   const RobotModel& model() const { return model_; }
   const HybridControllerOptions& options() const { return options_; }
   const TaskSpecification& task() const { return task_; }
@@ -130,6 +136,8 @@ class HybridController {
   template <int M>
   void ComputeCommand(const Vector6& f_star_m, const Vector6& f_star_a, const Vector6& f_star_s);
   const HybridStepSummary& Hold(HybridFault fault, Eigen::Ref<Eigen::VectorXd> tau);
+  // Validates `options` against the model; returns the controlled frame's index.
+  int CheckOptions(const HybridControllerOptions& options) const;
 
   RobotModel model_;
   HybridControllerOptions options_;

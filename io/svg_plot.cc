@@ -135,14 +135,19 @@ void DemandAxis(const PlotAxis& axis) {
 }  // namespace
 
 SvgPlot::SvgPlot(SvgWriter& writer, PlotAxis x, PlotAxis y, std::string title)
+    : SvgPlot(writer, std::move(x), std::move(y), std::move(title),
+              Panel{0, 0, writer.width(), writer.height()}) {}
+
+SvgPlot::SvgPlot(SvgWriter& writer, PlotAxis x, PlotAxis y, std::string title, const Panel& panel)
     : writer_(writer),
       x_(std::move(x)),
       y_(std::move(y)),
       title_(std::move(title)),
-      left_(kMarginLeft),
-      right_(writer.width() - kMarginRight),
-      top_(kMarginTop),
-      bottom_(writer.height() - kMarginBottom) {
+      panel_(panel),
+      left_(panel.x + kMarginLeft),
+      right_(panel.x + panel.width - kMarginRight),
+      top_(panel.y + kMarginTop),
+      bottom_(panel.y + panel.height - kMarginBottom) {
   DemandAxis(x_);
   DemandAxis(y_);
   FM_DEMAND(right_ > left_ && bottom_ > top_, "SVG canvas too small for a plot");
@@ -197,16 +202,16 @@ void SvgPlot::DrawAxes() {
   const double centre_x = (left_ + right_) / 2;
   const double centre_y = (top_ + bottom_) / 2;
   if (!x_.title.empty()) {
-    writer_.Text(centre_x, writer_.height() - kXTitleFromBottomPx, x_.title,
+    writer_.Text(centre_x, panel_.y + panel_.height - kXTitleFromBottomPx, x_.title,
                  {.size = kAxisTitleFontPx, .anchor = "middle"});
   }
   if (!y_.title.empty()) {
     // -90: reads bottom to top, the usual orientation of a y-axis title.
-    writer_.Text(kYTitleFromLeftPx, centre_y, y_.title,
+    writer_.Text(panel_.x + kYTitleFromLeftPx, centre_y, y_.title,
                  {.size = kAxisTitleFontPx, .anchor = "middle", .rotate_deg = -90});
   }
   if (!title_.empty()) {
-    writer_.Text(centre_x, kFigureTitleBaselinePx, title_,
+    writer_.Text(centre_x, panel_.y + kFigureTitleBaselinePx, title_,
                  {.size = kFigureTitleFontPx, .anchor = "middle", .bold = true});
   }
   writer_.EndGroup();

@@ -38,6 +38,14 @@ class SvgPlot {
 
   // The plot area is the writer's canvas minus margins for labels (left, right, top, bottom).
   SvgPlot(SvgWriter& writer, PlotAxis x, PlotAxis y, std::string title);
+  // The same in a panel of the canvas (px; origin top left), for several plots in one figure.
+  struct Panel {
+    double x = 0;
+    double y = 0;
+    double width = 0;
+    double height = 0;
+  };
+  SvgPlot(SvgWriter& writer, PlotAxis x, PlotAxis y, std::string title, const Panel& panel);
 
   // Data -> pixel coordinates.
   Eigen::Vector2d ToPixel(double x, double y) const;
@@ -60,6 +68,7 @@ class SvgPlot {
   PlotAxis x_;
   PlotAxis y_;
   std::string title_;
+  Panel panel_;                         // the part of the canvas this plot owns, px
   double left_, right_, top_, bottom_;  // plot area in px
   std::string clip_id_;                 // clip rectangle of the plot area, for data
 };

@@ -16,3 +16,19 @@ finemotion_add_test(control_test
 finemotion_add_test(control_allocation_test
   SOURCES allocation_test.cc
   DEPS finemotion::control)
+
+# Plan files: reading, writing, validation, the example plans of data/plans/.
+finemotion_add_test(control_plan_test
+  SOURCES plan_file_test.cc
+  DEPS finemotion::control)
+
+# Its own binary: the only control test that links finemotion::contact, to check that
+# control/plan.cc's copy of the contact-state names equals contact's.
+finemotion_add_test(control_plan_contact_names_test
+  SOURCES plan_contact_names_test.cc
+  DEPS finemotion::control finemotion::contact)
+
+# The plan executor on a test-local free-object plant over a spring floor.
+finemotion_add_test(control_plan_executor_test
+  SOURCES plan_executor_test.cc
+  DEPS finemotion::control)
