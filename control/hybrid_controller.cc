@@ -208,7 +208,10 @@ void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_
   // Eq. 14 as written: F = Λ Ω F*_m + Ω̃ F*_a + Ω̃ Λ F*_s + μ + p.
   const Vec<M> F = lambda * (omega * fm) + omega_tilde * (fa + lambda * fs) + mu + p;
   summary_.command = F;
-  tau_.noalias() = os_.J.transpose().lazyProduct(summary_.command);  // eq. 16
+  // Eq. 16, Γ = J0ᵀ F, one fixed-size dot per joint: J0 has exactly M rows (a product with
+  // the dynamic-row TaskJacobian would loop coefficient by coefficient).
+  const Eigen::Map<const Eigen::Matrix<double, M, Eigen::Dynamic>> J(os_.J.data(), M, os_.nv);
+  for (int j = 0; j < os_.nv; ++j) tau_(j) = J.col(j).dot(F);
 }
 
 const HybridStepSummary& HybridController::Step(double t,
@@ -325,9 +328,24 @@ const HybridStepSummary& HybridController::Step(double t,
       (o.posture_kv > 0 || (o.posture_kp > 0 && o.posture.size() != 0))) {
     VectorX qdd0 = -o.posture_kv * v;
     if (o.posture.size() != 0) qdd0.noalias() -= o.posture_kp * (q - o.posture);
-    scratch_.noalias() = data_.mass_matrix.lazyProduct(qdd0);
-    ProjectToNullSpace(os_, scratch_, scratch_);
-    tau_ += scratch_;
+    // (I − J0ᵀ J̄ᵀ) Γ0 with Γ0 = A q̈0: J̄ᵀ Γ0 = Λ J0 A⁻¹ A q̈0 = Λ J0 q̈0, so the projection
+    // of ProjectToNullSpace needs no triangular solve here.
+    // With fixed-size task rows (as in ComputeCommand).
+    auto add_projection = [&]<int M>() {
+      const int n = model_.nv;
+      const Eigen::Map<const Eigen::Matrix<double, M, Eigen::Dynamic>> J(os_.J.data(), M, n);
+      const Eigen::Map<const Mat<M>> lambda(os_.lambda.data());
+      Vec<M> jq = Vec<M>::Zero();
+      for (int j = 0; j < n; ++j) jq += J.col(j) * qdd0(j);
+      const Vec<M> task = lambda * jq;
+      scratch_.noalias() = data_.mass_matrix.lazyProduct(qdd0);
+      for (int j = 0; j < n; ++j) tau_(j) += scratch_(j) - J.col(j).dot(task);
+    };
+    if (os_.dim == 6) {
+      add_projection.template operator()<6>();
+    } else {
+      add_projection.template operator()<3>();
+    }
   }
 
   summary_.torque_saturated = false;

@@ -1,13 +1,15 @@
 #include "control/operational_space.h"
 
-// Speed (DESIGN.md: the whole control step under 1 µs on arm7): A is factored once by a
-// Cholesky written for n ≤ kMaxDof, and every product with A⁻¹ goes through one forward
-// substitution Z = L⁻¹ [J0ᵀ b g] (nv × (m + 2)): then J0 A⁻¹ J0ᵀ = YᵀY, J0 A⁻¹ b = Yᵀ L⁻¹ b
-// and J0 A⁻¹ g = Yᵀ L⁻¹ g all come from the one Gram matrix ZᵀZ. The m × m work (m = 3 or
-// 6) is templated on m, so it runs on fixed-size, unrolled Eigen matrices.
+// Speed (DESIGN.md: the whole control step under 1 µs on arm7): A is factored once, as
+// A = U D Uᵀ (LDLᵀ: no square root between one pivot and the next), and every product with
+// A⁻¹ goes through one forward substitution Y = L⁻¹ [J0ᵀ b g] (nv × (m + 2), L = U D^½):
+// then J0 A⁻¹ J0ᵀ = YᵀY, J0 A⁻¹ b and J0 A⁻¹ g all come from the one Gram matrix. The
+// m × m work (m = 3 or 6) is templated on m, so it runs on fixed-size, unrolled Eigen
+// matrices, and the task matrix is factored the same way (its pivots are then direct).
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -33,131 +35,183 @@ using Mat = Eigen::Matrix<double, M, M>;
 template <int M>
 using Vec = Eigen::Matrix<double, M, 1>;
 
-// Cholesky C = R Rᵀ (R lower) of a symmetric M × M matrix; returns the smallest pivot R_ii²
-// (0 when C is not positive definite, R then unusable).
+// LDLᵀ C = U D Uᵀ (U unit lower) of a symmetric M × M matrix; D's entries are the pivots,
+// equal to the squared diagonal R_ii² of the Cholesky factor C = R Rᵀ, with no square root on
+// the critical path. Right-looking: each pivot's rank-1 update of the trailing block is
+// independent work, so only the pivots themselves form a chain (a row-by-row factorisation
+// chains every dot product of a row). Returns the smallest pivot (0 when C is not positive
+// definite, U and inv_d then unusable); U's strict lower triangle is written.
 template <int M>
-double CholeskyPivots(const Mat<M>& C, Mat<M>& R) {
-  R.setZero();
-  double min_pivot = 1e300;
+double LdltPivots(const Mat<M>& C, Mat<M>& U, Vec<M>& inv_d) {
+  Mat<M> W = C;  // the trailing block, updated in place (lower triangle)
+  double min_pivot = std::numeric_limits<double>::infinity();
   for (int j = 0; j < M; ++j) {
-    double d = C(j, j);
-    for (int k = 0; k < j; ++k) d -= R(j, k) * R(j, k);
+    const double d = W(j, j);
     if (!(d > 0)) return 0;
     min_pivot = std::min(min_pivot, d);
-    const double r = std::sqrt(d);
-    R(j, j) = r;
-    const double inv = 1 / r;
-    for (int i = j + 1; i < M; ++i) {
-      double s = C(i, j);
-      for (int k = 0; k < j; ++k) s -= R(i, k) * R(j, k);
-      R(i, j) = s * inv;
+    const double inv = 1 / d;
+    inv_d(j) = inv;
+    for (int i = j + 1; i < M; ++i) U(i, j) = W(i, j) * inv;
+    for (int c = j + 1; c < M; ++c) {
+      for (int i = c; i < M; ++i) W(i, c) -= W(i, j) * U(c, j);
     }
   }
   return min_pivot;
 }
 
-// C⁻¹ from C = R Rᵀ: X = R⁻¹ (lower), C⁻¹ = Xᵀ X.
+// C⁻¹ from C = U D Uᵀ: X = U⁻¹ (unit lower, no divisions), C⁻¹ = Xᵀ D⁻¹ X, scaled on both
+// sides by diag(s): returns diag(s) C⁻¹ diag(s).
 template <int M>
-void InverseFromCholesky(const Mat<M>& R, Mat<M>& C_inv) {
-  Vec<M> inv_diag;
-  for (int i = 0; i < M; ++i) inv_diag(i) = 1 / R(i, i);  // M divisions, not M²/2
-  Mat<M> X = Mat<M>::Zero();
+Mat<M> ScaledInverseFromLdlt(const Mat<M>& U, const Vec<M>& inv_d, const Vec<M>& s) {
+  Mat<M> X;
   for (int j = 0; j < M; ++j) {
-    X(j, j) = inv_diag(j);
+    X(j, j) = 1;
     for (int i = j + 1; i < M; ++i) {
-      double s = 0;
-      for (int k = j; k < i; ++k) s -= R(i, k) * X(k, j);
-      X(i, j) = s * inv_diag(i);
+      double x = -U(i, j);
+      for (int k = j + 1; k < i; ++k) x -= U(i, k) * X(k, j);
+      X(i, j) = x;
     }
   }
-  // C⁻¹(i, j) = Σ_{k ≥ max(i, j)} X(k, i) X(k, j), one triangle then mirrored. (A
-  // triangularView product here would run Eigen's blocked GEMM kernel, slower at M ≤ 6.)
+  // C⁻¹(i, j) = Σ_{k ≥ max(i, j)} X(k, i) X(k, j) / d_k, one triangle then mirrored, with
+  // the rows of X divided by d_k once. (A triangularView product here would run Eigen's
+  // blocked GEMM kernel, slower at M ≤ 6.)
+  Mat<M> XD;
+  for (int j = 0; j < M; ++j) {
+    for (int k = j; k < M; ++k) XD(k, j) = X(k, j) * inv_d(k);
+  }
+  Mat<M> result;
   for (int j = 0; j < M; ++j) {
     for (int i = j; i < M; ++i) {
-      double s = 0;
-      for (int k = i; k < M; ++k) s += X(k, i) * X(k, j);
-      C_inv(i, j) = s;
-      C_inv(j, i) = s;
+      double sum = 0;
+      for (int k = i; k < M; ++k) sum += X(k, i) * XD(k, j);
+      result(i, j) = result(j, i) = sum * s(i) * s(j);
     }
   }
+  return result;
 }
 
-// In place: A (n × n, lower part read) → L, A = L Lᵀ. False when A is not positive definite.
-bool FactorMassMatrix(const MatrixX& A, MatrixX& L) {
+// The factorisation of A shared by the task model: A = U D Uᵀ, U unit lower (row-major, the
+// rows the substitutions read), with the pivots' reciprocals and square roots (for the
+// Cholesky factor L = U D^½ the model publishes, off the critical path of the pivots).
+struct MassFactor {
+  double U[kMaxDof][kMaxDof];
+  double inv_d[kMaxDof];
+  double sqrt_d[kMaxDof];
+  double inv_sqrt_d[kMaxDof];
+};
+
+// A (n × n, lower part read) → f, and L = U D^½ into `L`. False when A is not positive
+// definite (a pivot at or below kMassPivotTol of A's largest diagonal, or not a number).
+// Right-looking, as LdltPivots.
+bool FactorMassMatrix(const MatrixX& A, MassFactor& f, MatrixX& L) {
   const int n = static_cast<int>(A.rows());
   L.resize(n, n);
-  L.setZero();
-  const double scale = A.diagonal().cwiseAbs().maxCoeff();
-  if (!(scale > 0) || !std::isfinite(scale)) return false;
+  double scale = 0;
+  for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(A(i, i)));
+  if (!(scale > 0) || !std::isfinite(scale)) {
+    L.setZero();
+    return false;
+  }
+  const double min_pivot = kMassPivotTol * scale;
+  double W[kMaxDof][kMaxDof];  // W[c][i]: entry (i, c), i ≥ c, of the trailing block
+  for (int c = 0; c < n; ++c) {
+    for (int i = c; i < n; ++i) W[c][i] = A(i, c);
+  }
   for (int j = 0; j < n; ++j) {
-    double d = A(j, j);
-    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
-    if (!(d > kMassPivotTol * scale)) return false;
-    const double r = std::sqrt(d);
-    L(j, j) = r;
-    const double inv = 1 / r;
-    for (int i = j + 1; i < n; ++i) {
-      double s = A(i, j);
-      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
-      L(i, j) = s * inv;
+    const double d = W[j][j];
+    if (!(d > min_pivot)) {
+      L.setZero();
+      return false;
     }
+    const double inv = 1 / d;  // the only use of the divide unit on the pivots' chain
+    f.inv_d[j] = inv;
+    f.sqrt_d[j] = d;  // its root below
+    const double* wj = W[j];
+    for (int i = j + 1; i < n; ++i) f.U[i][j] = wj[i] * inv;
+    for (int c = j + 1; c < n; ++c) {
+      const double u = f.U[c][j];
+      double* wc = W[c];
+      for (int i = c; i < n; ++i) wc[i] -= wj[i] * u;
+    }
+  }
+  // The square roots after the chain: independent of each other, they overlap (and do not
+  // hold the divide unit, which they share, while the next pivot waits for its division).
+  for (int i = 0; i < n; ++i) {
+    f.sqrt_d[i] = std::sqrt(f.sqrt_d[i]);
+    f.inv_sqrt_d[i] = f.sqrt_d[i] * f.inv_d[i];
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < j; ++i) L(i, j) = 0;
+    L(j, j) = f.sqrt_d[j];
+    for (int i = j + 1; i < n; ++i) L(i, j) = f.U[i][j] * f.sqrt_d[j];
   }
   return true;
 }
 
 template <int M>
-void CalcTaskModel(const VectorX& b, const VectorX& g, const Eigen::Ref<const Eigen::VectorXd>& v,
+void CalcTaskModel(const MassFactor& f, const VectorX& b, const VectorX& g,
+                   const Eigen::Ref<const Eigen::VectorXd>& v,
                    const OperationalSpaceOptions& options, OperationalSpaceModel& os) {
   const int n = os.nv;
-  // Z = L⁻¹ [J0ᵀ  b  g], by forward substitution, row by row (rows are short: M + 2).
-  // Z is kMaxDof rows with zeros below n, so that the Gram matrix below is a product of
-  // fixed sizes (unrolled and vectorised; a dynamic depth makes Eigen loop per entry).
-  Eigen::Matrix<double, kMaxDof, M + 2, Eigen::RowMajor> Z =
-      Eigen::Matrix<double, kMaxDof, M + 2, Eigen::RowMajor>::Zero();
+  // Z = U⁻¹ [J0ᵀ  b  g] by forward substitution, row by row (rows are short: M + 2, fixed
+  // size), then Y = D^-½ Z = L⁻¹ [J0ᵀ b g]. Its Gram matrix YᵀY holds J0 A⁻¹ J0ᵀ, J0 A⁻¹ b
+  // and J0 A⁻¹ g (only those M × (M + 2) entries are summed, one rank-1 update per row).
+  using Row = Eigen::Matrix<double, 1, M + 2>;
+  Eigen::Matrix<double, kMaxDof, M + 2, Eigen::RowMajor> Z;
+  // G starts from the first row's update rather than from zeros: Eigen fills a Zero() one
+  // scalar at a time, which costs as much as a rank-1 update here.
+  Eigen::Matrix<double, M, M + 2> G;
+  if (n == 0) G.setZero();
+  os.Y.resize(n, M);
   for (int i = 0; i < n; ++i) {
-    Eigen::Matrix<double, 1, M + 2> row;
+    Row row;
     row.template head<M>() = os.J.col(i).transpose();
     row(M) = b(i);
     row(M + 1) = g(i);
-    for (int k = 0; k < i; ++k) row -= os.L(i, k) * Z.row(k);
-    Z.row(i) = row / os.L(i, i);
+    const double* Ui = f.U[i];
+    for (int k = 0; k < i; ++k) row -= Ui[k] * Z.row(k);
+    Z.row(i) = row;
+    const Row y = row * f.inv_sqrt_d[i];
+    os.Y.row(i) = y.template head<M>();
+    if (i == 0) {
+      G.noalias() = y.template head<M>().transpose() * y;
+    } else {
+      G.noalias() += y.template head<M>().transpose() * y;
+    }
   }
-  // Coefficient-based product: the depth kMaxDof is far too small for a blocked GEMM.
-  const Eigen::Matrix<double, M + 2, M + 2> G = Z.transpose().lazyProduct(Z);
-  const Mat<M> lambda_inv = G.template topLeftCorner<M, M>();
-  const Vec<M> ja_b = G.template block<M, 1>(0, M);      // J0 A⁻¹ b
-  const Vec<M> ja_g = G.template block<M, 1>(0, M + 1);  // J0 A⁻¹ g
-  os.Y = Z.topRows(n).template leftCols<M>();
+  // G's M × M block is exactly symmetric: each rank-1 update is (y_a y_b = y_b y_a).
+  const Mat<M> lambda_inv = G.template leftCols<M>();
+  const Vec<M> ja_b = G.col(M);      // J0 A⁻¹ b
+  const Vec<M> ja_g = G.col(M + 1);  // J0 A⁻¹ g
 
   // Jacobi scaling: C = D Λ⁻¹ D with a unit diagonal.
   const double max_diag = lambda_inv.diagonal().maxCoeff();
-  Mat<M> lambda = Mat<M>::Zero();
+  Mat<M> lambda;
   if (!(max_diag > 0)) {  // the point does not move (a link fixed to the base)
     os.status = OperationalSpaceStatus::kNearSingular;
     os.min_pivot = 0;
+    lambda.setZero();
   } else {
     Vec<M> d;
     for (int i = 0; i < M; ++i)
       d(i) = 1 / std::sqrt(std::max(lambda_inv(i, i), kZeroRowTol * max_diag));
     const Mat<M> C = d.asDiagonal() * lambda_inv * d.asDiagonal();
-    Mat<M> R;
-    const double pivot = CholeskyPivots<M>(C, R);
+    Mat<M> U;
+    Vec<M> inv_pivot;
+    const double pivot = LdltPivots<M>(C, U, inv_pivot);
     os.min_pivot = pivot;
-    Mat<M> C_inv;
     if (pivot >= options.pivot_threshold) {
       os.status = OperationalSpaceStatus::kOk;
-      InverseFromCholesky<M>(R, C_inv);
     } else {
       os.status = OperationalSpaceStatus::kNearSingular;
       const double w = 1 - pivot / options.pivot_threshold;
       Mat<M> damped = C;
       damped.diagonal().array() += options.max_damping * w * w;
       // C is positive semi-definite and δ² > 0 (w > 0 here), so this factorisation succeeds.
-      const double damped_pivot = CholeskyPivots<M>(damped, R);
+      const double damped_pivot = LdltPivots<M>(damped, U, inv_pivot);
       FM_DEMAND(damped_pivot > 0, "damped task-space matrix must be positive definite");
-      InverseFromCholesky<M>(R, C_inv);
     }
-    lambda = d.asDiagonal() * C_inv * d.asDiagonal();
+    lambda = ScaledInverseFromLdlt<M>(U, inv_pivot, d);
   }
   const Vec<M> jdot_v = os.jdot_v;
   os.lambda = lambda;
@@ -251,16 +305,17 @@ void CalcOperationalSpaceModel(const Jacobian& J0, const Vector6& jdot_v,
   SelectTaskRows(os.dim, J0, os.J);
   SelectTaskRows(os.dim, jdot_v, os.jdot_v);
   os.p_WP = p_WP;
-  if (!FactorMassMatrix(A, os.L)) {
+  MassFactor factor;
+  if (!FactorMassMatrix(A, factor, os.L)) {
     os.status = OperationalSpaceStatus::kMassMatrixSingular;
     ZeroOutputs(os);
     os.twist.noalias() = os.J.lazyProduct(v);
     return;
   }
   if (os.dim == 6) {
-    CalcTaskModel<6>(b, g, v, options, os);
+    CalcTaskModel<6>(factor, b, g, v, options, os);
   } else {
-    CalcTaskModel<3>(b, g, v, options, os);
+    CalcTaskModel<3>(factor, b, g, v, options, os);
   }
 }
 

@@ -5,10 +5,16 @@
 // Every joint moves about or along its own z axis, so a motion subspace S is a unit vector
 // and S·F picks one component: that is most of the speed. World-frame quantities (J0, J̇0 v)
 // come from the world poses of the kinematics pass.
+//
+// CalcJointSpaceModel, the one call a controller makes each step, runs instead in the world
+// frame (JointSpaceModelWorld): spatial vectors at W's origin need no frame change between
+// a body and its parent, so the CRBA's off-diagonal terms are 6-dots and its composites plain
+// sums, and the bias RNEA's accelerations are also J̇0 q̇ for CalcPointKinematics.
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "geometry/demand.h"
 
@@ -218,6 +224,139 @@ void MassMatrixTree(const RobotModel& model, RobotData& data) {
   }
 }
 
+// A spatial inertia about W's origin, in W, as the 10 scalars of RobotData::composite_W:
+// mass, first moment h = m c, rotational inertia. Scalars on purpose: the backward pass adds
+// a child's composite into its parent's right before reading that, and scalar stores forward
+// to scalar loads (Eigen's mixed packet/scalar accesses of 3-vectors stall there).
+enum InertiaEntry { kMass, kHx, kHy, kHz, kIxx, kIyy, kIzz, kIxy, kIxz, kIyz, kInertiaEntries };
+using SpatialInertia = std::array<double, kInertiaEntries>;
+static_assert(std::is_same_v<SpatialInertia, decltype(RobotData::composite_W)::value_type>);
+
+// I x for a motion vector x = (ω, v): (I ω + h × v, m v − h × ω).
+EIGEN_STRONG_INLINE void InertiaTimes(const SpatialInertia& I, const double* x, double* out) {
+  const double hx = I[kHx], hy = I[kHy], hz = I[kHz];
+  const double wx = x[0], wy = x[1], wz = x[2], vx = x[3], vy = x[4], vz = x[5];
+  out[0] = I[kIxx] * wx + I[kIxy] * wy + I[kIxz] * wz + (hy * vz - hz * vy);
+  out[1] = I[kIxy] * wx + I[kIyy] * wy + I[kIyz] * wz + (hz * vx - hx * vz);
+  out[2] = I[kIxz] * wx + I[kIyz] * wy + I[kIzz] * wz + (hx * vy - hy * vx);
+  out[3] = I[kMass] * vx - (hy * wz - hz * wy);
+  out[4] = I[kMass] * vy - (hz * wx - hx * wz);
+  out[5] = I[kMass] * vz - (hx * wy - hy * wx);
+}
+
+EIGEN_STRONG_INLINE double Dot6(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5];
+}
+
+// The body's inertia about W's origin, in W: h = R h_B + m o and the parallel-axis move of
+// AddInertiaToParent, I = R I_o Rᵀ − [o]×[R h_B]× − [R h_B]×[o]× − m [o]×[o]×.
+SpatialInertia BodyInertiaInWorld(const Body& body, const Matrix3d& R, const Vector3d& o) {
+  const double m = body.mass;
+  const Vector3d Rh = R * body.h;
+  const Matrix3d T = R * body.I_o;
+  const double diag = 2 * o.dot(Rh) + m * o.squaredNorm();
+  auto entry = [&](int a, int b) {
+    return T.row(a).dot(R.row(b)) - (Rh(a) * o(b) + o(a) * Rh(b)) - m * o(a) * o(b) +
+           (a == b ? diag : 0.0);
+  };
+  return SpatialInertia{m,           Rh.x() + m * o.x(), Rh.y() + m * o.y(), Rh.z() + m * o.z(),
+                        entry(0, 0), entry(1, 1),        entry(2, 2),        entry(0, 1),
+                        entry(0, 2), entry(1, 2)};
+}
+
+// The joint-space model of a tree in the world frame: every spatial quantity is at W's origin
+// in W, so no pass changes frames. Forward, per body (FK ran): the motion subspace S_i (from
+// the joint axis z_i through the origin o_i), the body's inertia moved to W once, and the
+// RNEA of b (v̇ = 0, no gravity): v_i = v_parent + S_i q̇_i, a_i = a_parent + v_i × S_i q̇_i,
+// f_i = I_i a_i + v_i ×* I_i v_i. Backward: b_i = S_i · f_i with f summed into the parent;
+// the CRBA, whose composite inertias are then plain sums, F_i = I_i^c S_i and
+// A_ij = S_j · F_i along the ancestors j; and g_i = S_i · I_i^c (0, −g) from the same
+// composites (the RNEA with v = v̇ = 0 and the base accelerating by −g).
+void JointSpaceModelWorld(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& v,
+                          RobotData& data) {
+  const int n = static_cast<int>(model.bodies.size());
+  for (int i = 0; i < n; ++i) {
+    const Body& body = model.bodies[i];
+    const Matrix3d& R = data.R_WB[i];
+    const Vector3d& o = data.p_WB[i];
+    double* S = data.S_W[i].data();
+    const double zx = R(0, 2), zy = R(1, 2), zz = R(2, 2);
+    if (body.type == JointType::kRevolute) {
+      S[0] = zx, S[1] = zy, S[2] = zz;
+      S[3] = o.y() * zz - o.z() * zy, S[4] = o.z() * zx - o.x() * zz;
+      S[5] = o.x() * zy - o.y() * zx;
+    } else {
+      S[0] = S[1] = S[2] = 0;
+      S[3] = zx, S[4] = zy, S[5] = zz;
+    }
+    const SpatialInertia& I = data.composite_W[i] = BodyInertiaInWorld(body, R, o);
+    // RNEA forward pass.
+    const double qd = v(i);
+    double* vel = data.v_W[i].data();
+    double* acc = data.a_W[i].data();
+    double s[6];  // S q̇
+    for (int k = 0; k < 6; ++k) s[k] = S[k] * qd;
+    if (body.parent < 0) {
+      for (int k = 0; k < 6; ++k) vel[k] = s[k], acc[k] = 0;  // v × S q̇ = S q̇ × S q̇ = 0
+    } else {
+      const double* vp = data.v_W[body.parent].data();
+      const double* ap = data.a_W[body.parent].data();
+      for (int k = 0; k < 6; ++k) vel[k] = vp[k] + s[k];
+      // a = a_parent + v × S q̇, with (ω, v) × (ω', v') = (ω × ω', ω × v' + v × ω').
+      acc[0] = ap[0] + vel[1] * s[2] - vel[2] * s[1];
+      acc[1] = ap[1] + vel[2] * s[0] - vel[0] * s[2];
+      acc[2] = ap[2] + vel[0] * s[1] - vel[1] * s[0];
+      acc[3] = ap[3] + (vel[1] * s[5] - vel[2] * s[4]) + (vel[4] * s[2] - vel[5] * s[1]);
+      acc[4] = ap[4] + (vel[2] * s[3] - vel[0] * s[5]) + (vel[5] * s[0] - vel[3] * s[2]);
+      acc[5] = ap[5] + (vel[0] * s[4] - vel[1] * s[3]) + (vel[3] * s[1] - vel[4] * s[0]);
+    }
+    double Iv[6];
+    InertiaTimes(I, vel, Iv);
+    double* f = data.f_W[i].data();
+    InertiaTimes(I, acc, f);
+    // f += v ×* (n, f'), with (ω, v) ×* (n, f') = (ω × n + v × f', ω × f').
+    f[0] += (vel[1] * Iv[2] - vel[2] * Iv[1]) + (vel[4] * Iv[5] - vel[5] * Iv[4]);
+    f[1] += (vel[2] * Iv[0] - vel[0] * Iv[2]) + (vel[5] * Iv[3] - vel[3] * Iv[5]);
+    f[2] += (vel[0] * Iv[1] - vel[1] * Iv[0]) + (vel[3] * Iv[4] - vel[4] * Iv[3]);
+    f[3] += vel[1] * Iv[5] - vel[2] * Iv[4];
+    f[4] += vel[2] * Iv[3] - vel[0] * Iv[5];
+    f[5] += vel[0] * Iv[4] - vel[1] * Iv[3];
+  }
+  // Gravity as a motion vector: the base accelerating by −g, (0, −g).
+  const double a0[6] = {0, 0, 0, -model.gravity_W.x(), -model.gravity_W.y(), -model.gravity_W.z()};
+  double* A = data.mass_matrix.data();
+  const int ld = static_cast<int>(data.mass_matrix.rows());
+  for (int i = n - 1; i >= 0; --i) {
+    const int parent = model.bodies[i].parent;
+    const double* S = data.S_W[i].data();
+    const SpatialInertia& Ic = data.composite_W[i];
+    // RNEA backward pass.
+    const double* f = data.f_W[i].data();
+    data.bias(i) = Dot6(S, f);
+    // Gravity: the composite's force for the acceleration (0, −g).
+    double fg[6];
+    InertiaTimes(Ic, a0, fg);
+    data.gravity(i) = Dot6(S, fg);
+    // CRBA: the composite inertia times S, projected on S_i and each ancestor's S_j.
+    double F[6];
+    InertiaTimes(Ic, S, F);
+    A[i + i * ld] = Dot6(S, F);
+    for (int j = parent; j >= 0; j = model.bodies[j].parent) {
+      const double a = Dot6(data.S_W[j].data(), F);
+      A[i + j * ld] = a;
+      A[j + i * ld] = a;
+    }
+    if (parent >= 0) {
+      double* fp = data.f_W[parent].data();
+      for (int k = 0; k < 6; ++k) fp[k] += f[k];
+      SpatialInertia& Ip = data.composite_W[parent];
+      for (int k = 0; k < kInertiaEntries; ++k) Ip[k] += Ic[k];
+    }
+  }
+  data.world_v = v;
+  data.has_world_motion = true;
+}
+
 void FreeMassMatrix(const RobotModel& model, RobotData& data) {
   const FreeBodyTerms t = FreeTerms(model, data);
   data.mass_matrix.setZero();
@@ -245,7 +384,13 @@ RobotData MakeData(const RobotModel& model) {
     data.composite_mass[i] = 0;
     data.composite_h[i].setZero();
     data.composite_I[i].setZero();
+    data.S_W[i].setZero();
+    data.v_W[i].setZero();
+    data.a_W[i].setZero();
+    data.f_W[i].setZero();
+    data.composite_W[i].fill(0);
   }
+  data.world_v.setZero(model.nv);
   data.mass_matrix.setZero(model.nv, model.nv);
   data.bias.setZero(model.nv);
   data.gravity.setZero(model.nv);
@@ -257,6 +402,7 @@ void CalcForwardKinematics(const RobotModel& model, const Eigen::Ref<const Eigen
                            RobotData& data) {
   CheckVector(q, model.nq, "q", model);
   FM_DEMAND(data.nv == model.nv, "RobotData was made for another model");
+  data.has_world_motion = false;  // a_W, v_W belong to the previous q
   if (model.kind == RobotKind::kFreeBody) {
     const Eigen::Quaterniond quat(q(3), q(4), q(5), q(6));
     if (std::abs(quat.norm() - 1) > kUnitQuaternionTol) {
@@ -313,6 +459,16 @@ Eigen::Isometry3d CalcLinkPose(const RobotModel& model, const RobotData& data, i
 
 namespace {
 
+// True when data's world-frame velocities and accelerations were computed for this q̇ (the
+// same values, bit for bit) at the current kinematics.
+bool HasWorldMotionFor(const RobotModel& model, const RobotData& data, const double* v) {
+  if (!data.has_world_motion || model.kind != RobotKind::kTree) return false;
+  for (int i = 0; i < model.nv; ++i) {
+    if (data.world_v(i) != v[i]) return false;
+  }
+  return true;
+}
+
 // J0 and J̇0 v at P in one walk along the link's ancestors (either output may be null): the
 // world-frame recursion keeps ω, α (angular velocity and acceleration of the body) and the
 // velocity and acceleration of its origin, all with v̇ = 0; J's columns come from the same
@@ -333,6 +489,27 @@ void PointKinematics(const RobotModel& model, const RobotData& data, const LinkF
       const Vector3d w(v[3], v[4], v[5]);
       jdot_v->head<3>() = w.cross(w.cross(r));
     }
+    return;
+  }
+  if (jdot_v != nullptr && HasWorldMotionFor(model, data, v)) {
+    // CalcJointSpaceModel's forward pass already holds the body's spatial velocity (ω, v_O)
+    // and velocity-product acceleration (α, a_O) at W's origin: the point's classical
+    // acceleration is a_O + α × P + ω × (v_O + ω × P). J's columns are one cross each.
+    const int k = link.body;
+    if (J != nullptr) {
+      for (int j = k; j >= 0; j = model.bodies[j].parent) {
+        const Vector3d z = data.R_WB[j].col(2);
+        if (model.bodies[j].type == JointType::kRevolute) {
+          J->col(j) << z.cross(p_WP - data.p_WB[j]), z;
+        } else {
+          J->col(j) << z, Vector3d::Zero();
+        }
+      }
+    }
+    const Vector3d w = data.v_W[k].head<3>();
+    const Vector3d alpha = data.a_W[k].head<3>();
+    const Vector3d v_P = data.v_W[k].tail<3>() + w.cross(p_WP);
+    *jdot_v << data.a_W[k].tail<3>() + alpha.cross(p_WP) + w.cross(v_P), alpha;
     return;
   }
   // The ancestors of the link's body, root first.
@@ -470,9 +647,7 @@ void CalcJointSpaceModel(const RobotModel& model, const Eigen::Ref<const Eigen::
     CalcGravity(model, data);
     return;
   }
-  MassMatrixTree(model, data);         // leaves the composite inertias in data
-  GravityFromComposites(model, data);  // g from them: no second pass
-  Rnea(model, data, v, nullptr, Vector3d::Zero(), data.bias);
+  JointSpaceModelWorld(model, v, data);  // FK ran above: A, b and g in two passes
 }
 
 void IntegrateConfiguration(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,

@@ -38,6 +38,18 @@ struct RobotData {
   std::array<double, kMaxDof> composite_mass;
   std::array<Eigen::Vector3d, kMaxDof> composite_h;
   std::array<Eigen::Matrix3d, kMaxDof> composite_I;
+  // Scratch of CalcJointSpaceModel's world-frame passes (spatial vectors at W's origin, in
+  // W): motion subspaces, velocities, velocity-product accelerations (v̇ = 0, no gravity),
+  // RNEA forces and composite inertias. world_v is the q̇ they were computed with: while
+  // has_world_motion holds, CalcPointKinematics reads J̇0 q̇ from a_W for that same q̇.
+  std::array<Vector6, kMaxDof> S_W;
+  std::array<Vector6, kMaxDof> v_W;
+  std::array<Vector6, kMaxDof> a_W;
+  std::array<Vector6, kMaxDof> f_W;
+  // Composite inertias about W's origin as scalars: m, h = m c (x y z), I (xx yy zz xy xz yz).
+  std::array<std::array<double, 10>, kMaxDof> composite_W;
+  VectorX world_v;
+  bool has_world_motion = false;
   MatrixX mass_matrix;  // nv × nv, A(q): CalcMassMatrix
   VectorX bias;         // nv, b(q, q̇) without gravity: CalcBias
   VectorX gravity;      // nv, g(q): CalcGravity
