@@ -31,6 +31,7 @@ add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(contact)
 add_subdirectory(control)
+add_subdirectory(sim)
 add_subdirectory(planner)
 add_subdirectory(cli)
 

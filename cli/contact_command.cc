@@ -6,6 +6,7 @@
 
 #include "cli/exit_codes.h"
 #include "cli/option_field.h"
+#include "cli/pose_option.h"
 #include "contact/contact_figure.h"
 #include "contact/contact_model.h"
 #include "contact/contact_report.h"
@@ -15,47 +16,13 @@
 #include "io/units.h"
 
 namespace finemotion::cli {
-namespace {
-
-std::vector<double> ParsePose(const std::string& text, int dimension) {
-  const std::vector<io::Quantity> kinds =
-      dimension == 2 ? std::vector<io::Quantity>{io::Quantity::kLength, io::Quantity::kLength,
-                                                 io::Quantity::kAngle}
-                     : std::vector<io::Quantity>{io::Quantity::kLength, io::Quantity::kLength,
-                                                 io::Quantity::kLength, io::Quantity::kAngle,
-                                                 io::Quantity::kAngle,  io::Quantity::kAngle};
-  const char* layout = dimension == 2 ? "x y theta" : "x y z roll pitch yaw";
-  std::vector<std::string> items;
-  try {
-    items = io::SplitQuantityList(text);
-  } catch (const std::invalid_argument& e) {
-    throw io::InputError(OptionField("--pose"), "'" + text + "': " + e.what());
-  }
-  if (items.size() != kinds.size()) {
-    throw io::InputError(OptionField("--pose"),
-                         "'" + text + "': a " + std::to_string(dimension) + "D pose is " + layout +
-                             " (" + std::to_string(kinds.size()) + " values), got " +
-                             std::to_string(items.size()));
-  }
-  std::vector<double> pose;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    try {
-      pose.push_back(io::ParseQuantity(items[i], kinds[i]));
-    } catch (const std::invalid_argument& e) {
-      throw io::InputError(OptionField("--pose"), "'" + items[i] + "': " + e.what());
-    }
-  }
-  return pose;
-}
-
-}  // namespace
 
 int RunContact(const ContactOptions& options, std::ostream& out) {
   const io::Task task = io::LoadTask(options.task_path);
   if (options.pose.empty()) {
     throw io::InputError(OptionField("--pose"), "a pose is required");
   }
-  const std::vector<double> pose = ParsePose(options.pose, task.dimension);
+  const std::vector<double> pose = ParsePoseOption(options.pose, task.dimension, "--pose");
   double margin = contact::kDefaultMargin;
   if (!options.margin.empty()) {
     try {

@@ -11,6 +11,7 @@
 #include "cli/contact_command.h"
 #include "cli/exit_codes.h"
 #include "cli/robot_command.h"
+#include "cli/simulate_command.h"
 #include "cli/zones_command.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -189,6 +190,65 @@ CLI::App* AddRobot(CLI::App& app, cli::RobotOptions& options) {
   return robot;
 }
 
+constexpr const char* kSimulateFooter = R"(
+One rollout (docs/simulator.md): the plan's phases run by the plan executor and the hybrid
+controller at the plan's rate (1 kHz by default) on the free-object plant of the native
+simulator (velocity-level time stepping, exact Coulomb friction as an LCP, exact contact
+geometry). The true hole is displaced from the nominal one by --offset, which the plan does
+not know; the wrist sensor reads the contact wrench. The run ends when a guard says success
+or failure or a limit of the plan trips; a success guard is then checked against the truth
+(depth below the true mouth and tilt; for stacking, flush and sliding).
+
+Outcome keys (--json, finemotion.simulate/1): outcome (success | failure), reason (null or
+missed, jammed, wedged, slipped, force_limit, timeout, unstable), time_s, max_force_n,
+phases (names in the order visited), final.depth_m, final.tilt_rad, final.sliding_m.
+The trace (--trace) has one row per control step: time, pose, twist, O, the commanded,
+contact and sensed wrenches at O, phase and contact state.
+
+Examples:
+  finemotion simulate data/tasks/planar_peg_in_hole.yaml --plan data/plans/planar_one_point.json
+  finemotion simulate data/tasks/planar_peg_in_hole.yaml --plan data/plans/planar_one_point.json \
+      --offset "0.1 mm, 0, 0" --json --svg run.svg --trace run.csv
+  finemotion simulate data/tasks/stacking.yaml --plan data/plans/stacking.json
+Exit codes: 0 the rollout succeeded; 1 it failed (the reason is printed); 2 bad input or usage
+(one line says why, nothing runs); 3 internal error.)";
+
+CLI::App* AddSimulate(CLI::App& app, cli::SimulateOptions& options) {
+  CLI::App* simulate = app.add_subcommand(
+      "simulate",
+      "Run a plan once in the native contact simulator, in a world whose true hole is "
+      "displaced from the nominal one, and report how it ended.");
+  simulate->add_option("TASK", options.task_path, "task file (YAML, finemotion: 1)")
+      ->required()
+      ->type_name("TASK.yaml");
+  simulate->add_option("--plan", options.plan_path, "plan file (JSON, finemotion.plan/1)")
+      ->required()
+      ->type_name("PLAN.json");
+  simulate
+      ->add_option("--offset", options.offset,
+                   "true hole pose in the nominal one: \"dx dy dtheta\" (2D) or \"dx dy dz "
+                   "droll dpitch dyaw\" (3D), units allowed (default 0)")
+      ->type_name("POSE");
+  simulate->add_option("--seed", options.seed, "seed of the sensor noise")->capture_default_str();
+  simulate
+      ->add_option("--mu", options.mu,
+                   "friction coefficient of this world (default: the middle of the task's range)")
+      ->type_name("MU");
+  simulate->add_option("--engine", options.engine, "physics engine")->capture_default_str();
+  simulate->add_option("--trace", options.trace_path, "write the trace to FILE (CSV)")
+      ->type_name("FILE.csv");
+  simulate
+      ->add_option("--svg", options.svg_path,
+                   "draw the peg over the true hole and the contact wrench over time (SVG)")
+      ->type_name("FILE");
+  simulate->add_flag("--json", options.json, "print one JSON object (finemotion.simulate/1)");
+  simulate
+      ->add_option("-o,--output", options.output_path, "write the report to FILE instead of stdout")
+      ->type_name("FILE");
+  simulate->footer(kSimulateFooter);
+  return simulate;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -206,20 +266,24 @@ int main(int argc, char** argv) {
   const CLI::App* contact = AddContact(app, contact_options);
   cli::RobotOptions robot_options;
   const CLI::App* robot = AddRobot(app, robot_options);
+  cli::SimulateOptions simulate_options;
+  const CLI::App* simulate = AddSimulate(app, simulate_options);
 
   try {
     app.parse(argc, argv);
     if (zones->parsed()) return cli::RunZones(zones_options, std::cout);
     if (contact->parsed()) return cli::RunContact(contact_options, std::cout);
     if (robot->parsed()) return cli::RunRobot(robot_options, std::cout);
+    if (simulate->parsed()) return cli::RunSimulate(simulate_options, std::cout);
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as "errors" with exit code 0.
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "finemotion: error: " << e.what() << " (see 'finemotion "
-              << (zones->parsed()     ? "zones "
-                  : contact->parsed() ? "contact "
-                  : robot->parsed()   ? "robot "
-                                      : "")
+              << (zones->parsed()      ? "zones "
+                  : contact->parsed()  ? "contact "
+                  : robot->parsed()    ? "robot "
+                  : simulate->parsed() ? "simulate "
+                                       : "")
               << "--help')\n";
     return cli::kExitBadInput;
   } catch (const std::invalid_argument& e) {  // io::InputError and bad library arguments

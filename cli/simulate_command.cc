@@ -1,0 +1,73 @@
+#include "cli/simulate_command.h"
+
+#include <cmath>
+#include <vector>
+
+#include "cli/exit_codes.h"
+#include "cli/option_field.h"
+#include "cli/pose_option.h"
+#include "control/plan_file.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/task_loader.h"
+#include "io/units.h"
+#include "sim/rollout.h"
+#include "sim/rollout_report.h"
+
+namespace finemotion::cli {
+
+int RunSimulate(const SimulateOptions& options, std::ostream& out) {
+  const io::Task task = io::LoadTask(options.task_path);
+  if (options.plan_path.empty()) throw io::InputError(OptionField("--plan"), "a plan is required");
+  const control::Plan plan = control::ReadPlan(options.plan_path);
+  control::ValidatePlanForTask(plan, task);
+  if (options.engine != "native") {
+    throw io::InputError(OptionField("--engine"),
+                         "'" + options.engine + "': this build has the native engine only");
+  }
+  std::vector<double> offset(task.dimension == 2 ? 3 : 6, 0.0);
+  if (!options.offset.empty()) {
+    offset = ParsePoseOption(options.offset, task.dimension, "--offset");
+  }
+  sim::RolloutOptions rollout;
+  rollout.X_NT = PoseToIsometry(offset);
+  rollout.seed = options.seed;
+  if (!options.mu.empty()) {
+    double mu = 0;
+    try {
+      mu = io::ParseQuantity(options.mu, io::Quantity::kDimensionless);
+    } catch (const std::invalid_argument& e) {
+      throw io::InputError(OptionField("--mu"), "'" + options.mu + "': " + e.what());
+    }
+    if (!(mu >= 0)) throw io::InputError(OptionField("--mu"), "'" + options.mu + "' must be >= 0");
+    rollout.mu = mu;
+  }
+  rollout.record_trace = !options.trace_path.empty() || !options.svg_path.empty();
+
+  sim::RolloutReport report;
+  report.task_source = options.task_path;
+  report.plan_source = options.plan_path;
+  report.engine = options.engine;
+  report.offset = offset;
+  report.X_NT = rollout.X_NT;
+  report.seed = options.seed;
+  report.mu = rollout.mu.value_or(0.5 * (task.friction.low + task.friction.high));
+  report.dimension = task.dimension;
+  report.result = sim::RunRollout(task, plan, rollout);
+
+  const std::string text =
+      options.json ? sim::RolloutJson(report, plan) : sim::RolloutText(report, plan);
+  std::vector<io::FileContents> files;
+  if (!options.output_path.empty()) files.push_back({options.output_path, text});
+  if (!options.trace_path.empty()) {
+    files.push_back({options.trace_path, sim::RolloutTraceCsv(report, plan)});
+  }
+  if (!options.svg_path.empty()) {
+    files.push_back({options.svg_path, sim::RolloutSvg(report, plan, task)});
+  }
+  io::WriteFilesAtomically(files);
+  if (options.output_path.empty()) out << text << std::flush;
+  return report.result.success ? kExitOk : kExitInfeasible;
+}
+
+}  // namespace finemotion::cli

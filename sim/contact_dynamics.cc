@@ -1,0 +1,184 @@
+#include "sim/contact_dynamics.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace finemotion::sim {
+namespace {
+
+// Relative compliances tried, in order, when Lemke fails on the exact problem (see the
+// retry in SolveContactStep): from 1e-12 (invisible next to the 1e-9 residual tolerance) up
+// to 1e-8 (still a sub-nanometre effect per step on the simulator's problems).
+constexpr double kRegularisation[] = {1e-12, 1e-10, 1e-8};
+
+}  // namespace
+
+std::string_view ToString(ContactSolveStatus status) {
+  switch (status) {
+    case ContactSolveStatus::kOk: return "ok";
+    case ContactSolveStatus::kLcpFailed: return "lcp_failed";
+    case ContactSolveStatus::kInaccurate: return "inaccurate";
+    case ContactSolveStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+Eigen::Matrix3Xd FrictionEdges(const Eigen::Vector3d& nhat_H,
+                               const ContactDynamicsOptions& options) {
+  if (options.planar) {
+    const Eigen::Vector3d t(-nhat_H.y(), nhat_H.x(), 0);
+    Eigen::Matrix3Xd edges(3, 2);
+    edges.col(0) = t.normalized();
+    edges.col(1) = -edges.col(0);
+    return edges;
+  }
+  int axis = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (std::abs(nhat_H(i)) < std::abs(nhat_H(axis))) axis = i;
+  }
+  const Eigen::Vector3d e = Eigen::Vector3d::Unit(axis);
+  const Eigen::Vector3d t1 = (e - e.dot(nhat_H) * nhat_H).normalized();
+  const Eigen::Vector3d t2 = nhat_H.cross(t1);
+  const int k = std::max(options.friction_edges, 3);
+  Eigen::Matrix3Xd edges(3, k);
+  for (int j = 0; j < k; ++j) {
+    const double angle = 2 * std::numbers::pi * j / k;
+    edges.col(j) = std::cos(angle) * t1 + std::sin(angle) * t2;
+  }
+  return edges;
+}
+
+ContactStepResult SolveContactStep(const Eigen::LLT<Eigen::MatrixXd>& M_llt,
+                                   const Eigen::VectorXd& v, const Eigen::VectorXd& f_free,
+                                   const std::vector<ContactJacobian>& contacts, double h,
+                                   const ContactDynamicsOptions& options) {
+  ContactStepResult result;
+  const int nv = static_cast<int>(v.size());
+  const int m = static_cast<int>(contacts.size());
+  result.impulses.assign(m, ContactImpulse());
+  result.v_next = v.allFinite() ? v : Eigen::VectorXd::Zero(nv);
+  bool valid = M_llt.info() == Eigen::Success && M_llt.rows() == nv && f_free.size() == nv &&
+               f_free.allFinite() && v.allFinite() && std::isfinite(h) && h > 0;
+  for (const ContactJacobian& c : contacts) {
+    valid = valid && c.J_point.rows() == 3 && c.J_point.cols() == nv && c.J_point.allFinite() &&
+            c.nhat_H.allFinite() && std::isfinite(c.phi) && std::isfinite(c.mu) && c.mu >= 0;
+  }
+  if (!valid) {
+    result.status = ContactSolveStatus::kInvalidInput;
+    result.lcp_status = LcpStatus::kInvalidInput;
+    return result;
+  }
+  const Eigen::VectorXd v_free = v + M_llt.solve(f_free);
+  result.v_next = v_free;
+  if (m == 0) return result;
+
+  // Columns of G = [N D]: the generalized directions of each normal and friction edge.
+  std::vector<Eigen::Matrix3Xd> edges(m);
+  std::vector<int> edge_offset(m), gamma_index(m, -1);
+  int num_edges = 0, num_friction = 0;
+  for (int i = 0; i < m; ++i) {
+    if (contacts[i].mu > 0) {
+      edges[i] = FrictionEdges(contacts[i].nhat_H, options);
+      gamma_index[i] = num_friction++;
+    }
+    edge_offset[i] = num_edges;
+    num_edges += static_cast<int>(edges[i].cols());
+  }
+  Eigen::MatrixXd G(nv, m + num_edges);
+  for (int i = 0; i < m; ++i) {
+    G.col(i) = contacts[i].J_point.transpose() * contacts[i].nhat_H;
+    for (int j = 0; j < edges[i].cols(); ++j) {
+      G.col(m + edge_offset[i] + j) = contacts[i].J_point.transpose() * edges[i].col(j);
+    }
+  }
+  const Eigen::MatrixXd MinvG = M_llt.solve(G);
+  const Eigen::MatrixXd A = G.transpose() * MinvG;  // the Delassus matrix, symmetric PSD
+
+  // The cone rows and gamma columns are scaled by a mass c (gamma' = c gamma, cone row / c) so
+  // that every unknown is an impulse and every w a velocity: the LCP's residual and tie rules
+  // then compare like with like. A positive diagonal scaling keeps M copositive-plus.
+  const double c = 1.0 / std::max(A.diagonal().maxCoeff(), std::numeric_limits<double>::min());
+  const int n = m + num_edges + num_friction;
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  L.topLeftCorner(m + num_edges, m + num_edges) = A;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  q.head(m + num_edges) = G.transpose() * v_free;
+  for (int i = 0; i < m; ++i) {
+    q(i) += contacts[i].phi / h;
+    if (gamma_index[i] < 0) continue;
+    const int g = m + num_edges + gamma_index[i];
+    L(g, i) = contacts[i].mu / c;
+    for (int j = 0; j < edges[i].cols(); ++j) {
+      const int e = m + edge_offset[i] + j;
+      L(e, g) = 1.0 / c;
+      L(g, e) = -1.0 / c;
+    }
+  }
+  result.lcp_size = n;
+
+  LcpResult lcp = SolveLcp(L, q, options.lcp);
+  result.pivots = lcp.pivots;
+  // Near-duplicate contacts (a conforming fit reports several local extrema a fraction of a
+  // millimetre apart) make the Delassus block nearly singular, and Lemke's pivots then lose
+  // the tiny pivot elements to rounding (a false ray). A compliance eps I on that block, eps
+  // a tiny fraction of its largest diagonal entry, makes it definite; the answer is then
+  // judged by its residual on the original problem, so the regularisation cannot hide an
+  // error: it changes impulses by about eps / diag, below the residual tolerance.
+  for (const double eps : kRegularisation) {
+    if (lcp.status == LcpStatus::kSolved) break;
+    Eigen::MatrixXd L_eps = L;
+    const double shift = eps * A.diagonal().maxCoeff();
+    for (int i = 0; i < m + num_edges; ++i) L_eps(i, i) += shift;
+    LcpResult retry = SolveLcp(L_eps, q, options.lcp);
+    result.pivots += retry.pivots;
+    if (retry.status != LcpStatus::kSolved && retry.status != LcpStatus::kInaccurate) continue;
+    retry.w = L * retry.z + q;
+    retry.residual = LcpResidual(L, q, retry.z);
+    retry.status = retry.residual <= options.lcp.residual_tolerance ? LcpStatus::kSolved
+                                                                    : LcpStatus::kInaccurate;
+    if (lcp.status != LcpStatus::kInaccurate || retry.residual < lcp.residual) {
+      lcp = std::move(retry);
+      result.regularised = true;
+    }
+  }
+  result.lcp_status = lcp.status;
+  result.residual = lcp.residual;
+  if (lcp.status != LcpStatus::kSolved && lcp.status != LcpStatus::kInaccurate) {
+    // Last resort: the frictionless problem (the Delassus normal block, symmetric PSD, plus
+    // the largest compliance above), so that the body at least does not pass through the
+    // hole part. Reported as a failure all the same.
+    result.status = ContactSolveStatus::kLcpFailed;
+    Eigen::MatrixXd A_nn = A.topLeftCorner(m, m);
+    A_nn.diagonal().array() += kRegularisation[2] * A.diagonal().maxCoeff();
+    const LcpResult normal = SolveLcp(A_nn, q.head(m), options.lcp);
+    result.pivots += normal.pivots;
+    if (normal.status != LcpStatus::kSolved && normal.status != LcpStatus::kInaccurate) {
+      return result;
+    }
+    result.v_next = v_free + MinvG.leftCols(m) * normal.z;
+    for (int i = 0; i < m; ++i) {
+      result.impulses[i].normal = normal.z(i);
+      result.impulses[i].impulse_H = normal.z(i) * contacts[i].nhat_H;
+    }
+    return result;
+  }
+  result.status =
+      lcp.status == LcpStatus::kSolved ? ContactSolveStatus::kOk : ContactSolveStatus::kInaccurate;
+  const Eigen::VectorXd impulses = lcp.z.head(m + num_edges);
+  result.v_next = v_free + MinvG * impulses;
+  for (int i = 0; i < m; ++i) {
+    ContactImpulse& out = result.impulses[i];
+    out.normal = impulses(i);
+    for (int j = 0; j < edges[i].cols(); ++j) {
+      out.tangential_H += impulses(m + edge_offset[i] + j) * edges[i].col(j);
+    }
+    out.impulse_H = out.normal * contacts[i].nhat_H + out.tangential_H;
+    if (gamma_index[i] >= 0) out.slip_multiplier = lcp.z(m + num_edges + gamma_index[i]) / c;
+  }
+  return result;
+}
+
+}  // namespace finemotion::sim

@@ -1,0 +1,226 @@
+#include "sim/lcp.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace finemotion::sim {
+namespace {
+
+using Tableau = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// A pivot-column entry below this fraction of the column's largest entry is treated as zero in
+// the ratio test: such an entry is rounding left from earlier eliminations (about n eps times
+// the entries it came from), and pivoting on it would blow the tableau up.
+constexpr double kPivotRelTol = 1e-11;
+// Two ratios closer than this, relative to the ratios' scale, are a tie and go to the
+// lexicographic rule: the tableau carries rounding of about n eps relative, so a smaller
+// threshold would let noise choose between degenerate rows.
+constexpr double kTieRelTol = 1e-12;
+
+constexpr double kTiny = std::numeric_limits<double>::min();
+// Rows of the residual are judged against at least this fraction of the largest row's scale.
+// A row whose terms all vanish still carries the rounding of the elimination, about eps times
+// the largest row's scale; with the residual tolerance of 1e-9 the floor must exceed
+// eps / 1e-9 ~ 2e-7 for such a row to pass. 1e-6 means an unloaded row must be exact to 1e-15
+// of the problem's scale (1e-15 m/s on the contact LCP): rounding, nothing more.
+constexpr double kRowScaleFloor = 1e-6;
+
+// Eliminates column `col` from every row but `row`, making it the unit vector e_row.
+void Pivot(Tableau& T, int row, int col) {
+  T.row(row) /= T(row, col);
+  for (int i = 0; i < T.rows(); ++i) {
+    if (i == row) continue;
+    const double factor = T(i, col);
+    if (factor == 0) continue;
+    T.row(i) -= factor * T.row(row);
+    T(i, col) = 0;
+  }
+}
+
+// Among `rows` (non-empty), the one whose vector (T(i, rhs), T(i, 0..n-1)) / a_i is
+// lexicographically smallest; remaining exact ties go to the smallest row index. The first
+// component has been filtered by the caller; here the inverse basis decides.
+int LexicographicMin(const Tableau& T, const Eigen::VectorXd& a, std::vector<int> rows, int n) {
+  for (int k = 0; k < n && rows.size() > 1; ++k) {
+    double best = std::numeric_limits<double>::infinity();
+    double scale = 0;
+    for (int i : rows) {
+      const double value = T(i, k) / a(i);
+      best = std::min(best, value);
+      scale = std::max(scale, std::abs(value));
+    }
+    std::vector<int> kept;
+    for (int i : rows) {
+      if (T(i, k) / a(i) <= best + kTieRelTol * scale) kept.push_back(i);
+    }
+    rows = std::move(kept);
+  }
+  return *std::min_element(rows.begin(), rows.end());
+}
+
+}  // namespace
+
+std::string_view ToString(LcpStatus status) {
+  switch (status) {
+    case LcpStatus::kSolved: return "solved";
+    case LcpStatus::kRayTermination: return "ray_termination";
+    case LcpStatus::kPivotLimit: return "pivot_limit";
+    case LcpStatus::kInaccurate: return "inaccurate";
+    case LcpStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+double LcpResidual(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Eigen::VectorXd& z) {
+  if (z.size() == 0) return 0;
+  const Eigen::VectorXd w = M * z + q;
+  // Each w_i is judged against the terms it sums (|q_i| + sum_j |M_ij z_j|), so that a large
+  // unknown in one block (a slip multiplier, say) cannot hide an error in an unrelated row.
+  const Eigen::VectorXd row_scale = q.cwiseAbs() + M.cwiseAbs() * z.cwiseAbs();
+  const double sz = std::max(z.cwiseAbs().maxCoeff(), kTiny);
+  // A row whose terms all vanish (a cone row of an unloaded contact) has only rounding left:
+  // its scale is floored at a tiny fraction of the largest row's.
+  const double floor = std::max(kRowScaleFloor * row_scale.maxCoeff(), kTiny);
+  double residual = 0;
+  for (int i = 0; i < z.size(); ++i) {
+    const double sw = std::max(row_scale(i), floor);
+    residual = std::max({residual, std::max(-z(i), 0.0) / sz, std::max(-w(i), 0.0) / sw,
+                         std::min(std::abs(z(i)) / sz, std::abs(w(i)) / sw)});
+  }
+  return std::isfinite(residual) ? residual : std::numeric_limits<double>::infinity();
+}
+
+LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const LcpOptions& options) {
+  LcpResult result;
+  const int n = static_cast<int>(q.size());
+  if (M.rows() != n || M.cols() != n || !M.allFinite() || !q.allFinite()) {
+    result.z = Eigen::VectorXd::Zero(n);
+    result.w = Eigen::VectorXd::Zero(n);
+    return result;
+  }
+  result.z = Eigen::VectorXd::Zero(n);
+  result.w = q;
+  if (n == 0 || q.minCoeff() >= 0) {
+    result.status = LcpStatus::kSolved;
+    return result;
+  }
+
+  // Tableau B^-1 [I, -M, -e, q] over the variables w (0..n-1), z (n..2n-1), z0 (2n); the
+  // first n columns are the inverse basis the lexicographic rule reads.
+  const int z0 = 2 * n;
+  const int rhs = 2 * n + 1;
+  Tableau T = Tableau::Zero(n, 2 * n + 2);
+  T.leftCols(n).setIdentity();
+  T.middleCols(n, n) = -M;
+  T.col(z0).setConstant(-1);
+  T.col(rhs) = q;
+  std::vector<int> basis(n);
+  for (int i = 0; i < n; ++i) basis[i] = i;
+
+  // Initial pivot: z0 rises until the most negative q_i reaches zero (lexicographically the
+  // smallest row of [q, I]); that w_i leaves.
+  int row = 0;
+  {
+    const double qmin = q.minCoeff();
+    const double scale = q.cwiseAbs().maxCoeff();
+    std::vector<int> ties;
+    for (int i = 0; i < n; ++i) {
+      if (q(i) <= qmin + kTieRelTol * scale) ties.push_back(i);
+    }
+    row = LexicographicMin(T, Eigen::VectorXd::Ones(n), ties, n);
+  }
+  const int max_pivots = options.max_pivots_base + options.max_pivots_per_unknown * n;
+  int entering = z0;
+  bool terminated = false;
+  while (true) {
+    Pivot(T, row, entering);
+    ++result.pivots;
+    const int leaving = basis[row];
+    basis[row] = entering;
+    if (leaving == z0) {
+      terminated = true;
+      break;
+    }
+    if (result.pivots >= max_pivots) {
+      result.status = LcpStatus::kPivotLimit;
+      break;
+    }
+    entering = leaving < n ? leaving + n : leaving - n;  // the complement of what left
+
+    // Ratio test on the entering column.
+    const Eigen::VectorXd a = T.col(entering);
+    const double col_max = a.cwiseAbs().maxCoeff();
+    const double pivot_tol = kPivotRelTol * col_max;
+    double ratio_min = std::numeric_limits<double>::infinity();
+    double ratio_scale = 0;
+    for (int i = 0; i < n; ++i) {
+      if (a(i) > pivot_tol) {
+        const double ratio = T(i, rhs) / a(i);
+        ratio_min = std::min(ratio_min, ratio);
+        ratio_scale = std::max(ratio_scale, std::abs(ratio));
+      }
+    }
+    if (!(col_max > 0) || !std::isfinite(ratio_min)) {
+      result.status = LcpStatus::kRayTermination;
+      break;
+    }
+    std::vector<int> ties;
+    int z0_row = -1;
+    for (int i = 0; i < n; ++i) {
+      if (a(i) > pivot_tol && T(i, rhs) / a(i) <= ratio_min + kTieRelTol * ratio_scale) {
+        ties.push_back(i);
+        if (basis[i] == z0) z0_row = i;
+      }
+    }
+    row = z0_row >= 0 ? z0_row : LexicographicMin(T, a, ties, n);
+  }
+  if (!terminated) {
+    result.z.setZero();
+    result.w = q;
+    result.residual = LcpResidual(M, q, result.z);
+    return result;
+  }
+
+  // Read z off the final basis, then re-solve the basic block from the original data:
+  // M_aa z_a = -q_a (so that w_a = 0 exactly up to one solve's rounding).
+  std::vector<int> active;
+  for (int i = 0; i < n; ++i) {
+    if (basis[i] >= n && basis[i] < 2 * n) {
+      result.z(basis[i] - n) = std::max(T(i, rhs), 0.0);
+      active.push_back(basis[i] - n);
+    }
+  }
+  double residual = LcpResidual(M, q, result.z);
+  if (!active.empty()) {
+    const int k = static_cast<int>(active.size());
+    Eigen::MatrixXd M_aa(k, k);
+    Eigen::VectorXd q_a(k);
+    for (int i = 0; i < k; ++i) {
+      q_a(i) = q(active[i]);
+      for (int j = 0; j < k; ++j) M_aa(i, j) = M(active[i], active[j]);
+    }
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(M_aa);
+    if (lu.isInvertible()) {
+      const Eigen::VectorXd z_a = lu.solve(-q_a);
+      // A degenerate basic variable can come out as -1e-17: z >= 0 is kept exactly, at the
+      // cost of a w error of the same rounding size.
+      Eigen::VectorXd polished = Eigen::VectorXd::Zero(n);
+      for (int i = 0; i < k; ++i) polished(active[i]) = std::max(z_a(i), 0.0);
+      const double polished_residual = LcpResidual(M, q, polished);
+      if (z_a.allFinite() && polished_residual <= residual) {
+        result.z = polished;
+        residual = polished_residual;
+      }
+    }
+  }
+  result.w = M * result.z + q;
+  result.residual = residual;
+  result.status =
+      residual <= options.residual_tolerance ? LcpStatus::kSolved : LcpStatus::kInaccurate;
+  return result;
+}
+
+}  // namespace finemotion::sim
