@@ -63,7 +63,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out) {
     files.push_back({options.trace_path, sim::RolloutTraceCsv(report, plan)});
   }
   if (!options.svg_path.empty()) {
-    files.push_back({options.svg_path, sim::RolloutSvg(report, plan, task)});
+    files.push_back({options.svg_path, sim::RolloutSvg(report, task)});
   }
   io::WriteFilesAtomically(files);
   if (options.output_path.empty()) out << text << std::flush;

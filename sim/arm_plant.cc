@@ -212,13 +212,9 @@ void ArmPlant::Step(const Eigen::Ref<const Eigen::VectorXd>& tau, double h) {
   // The sensor at S: the wrench the peg exerts on the hole part, moved to S, in S.
   control::CalcForwardKinematics(model_, q_, data_);
   const Eigen::Isometry3d X_NP_next = control::CalcLinkPose(model_, data_, peg_frame_);
-  const Eigen::Vector3d p_NS = X_NP_next * options_.p_PS;
-  const Eigen::Matrix3d R_NS = X_NP_next.linear() * options_.R_PS;
-  const Eigen::Vector3d f = -contact_wrench_P_N_.force;
-  const Eigen::Vector3d m_S = -contact_wrench_P_N_.moment + (X_NP.translation() - p_NS).cross(f);
-  Vector6 w;
-  w << R_NS.transpose() * f, R_NS.transpose() * m_S;
-  sensor_.Update(time_, w);
+  sensor_.Update(time_,
+                 SensorWrench(contact_wrench_P_N_, X_NP.translation(), X_NP_next * options_.p_PS,
+                              X_NP_next.linear() * options_.R_PS));
 }
 
 }  // namespace finemotion::sim

@@ -5,9 +5,6 @@
 #include <stdexcept>
 
 namespace finemotion::sim {
-namespace {
-
-// The wrench the peg exerts on the hole part, as the sensor at S (p_NS, axes R_NS) sees it.
 Vector6 SensorWrench(const contact::Wrench& on_peg_P_N, const Eigen::Vector3d& p_NP,
                      const Eigen::Vector3d& p_NS, const Eigen::Matrix3d& R_NS) {
   const Eigen::Vector3d f = -on_peg_P_N.force;
@@ -16,8 +13,6 @@ Vector6 SensorWrench(const contact::Wrench& on_peg_P_N, const Eigen::Vector3d& p
   w << R_NS.transpose() * f, R_NS.transpose() * m_S;
   return w;
 }
-
-}  // namespace
 
 bool Runaway(const FreeBodyState& s) {
   return !s.p_HP.allFinite() || !s.v_HCm_H.allFinite() || !s.w_HP_H.allFinite() ||

@@ -31,6 +31,11 @@ namespace finemotion::sim {
 inline constexpr double kRunawaySpeed = 100;
 bool Runaway(const FreeBodyState& state);
 
+// The wrench the peg exerts on the hole part, as a sensor at S (p_NS, axes R_NS) reads it,
+// from the contact wrench on the peg about its origin P (p_NP), all in N. Both plants use it.
+Vector6 SensorWrench(const contact::Wrench& on_peg_P_N, const Eigen::Vector3d& p_NP,
+                     const Eigen::Vector3d& p_NS, const Eigen::Matrix3d& R_NS);
+
 // The controller's model of the body: mass, centre of mass and inertia of `body`, frame
 // "object" = P; gravity along −y (planar) or −z (spatial), as the scene's default.
 control::RobotModel MakeFreeBodyModel(const RigidBodyParams& body);

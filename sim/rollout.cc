@@ -107,15 +107,15 @@ class ArmRollout final : public RolloutPlant {
     return a;
   }
   control::Vector6 Twist() const {
-    control::RobotData data = control::MakeData(plant_.model());
-    control::CalcForwardKinematics(plant_.model(), plant_.q(), data);
+    control::CalcForwardKinematics(plant_.model(), plant_.q(), data_);
     control::Jacobian J;
-    control::CalcJacobian(plant_.model(), data, plant_.model().tip_frame, Eigen::Vector3d::Zero(),
+    control::CalcJacobian(plant_.model(), data_, plant_.model().tip_frame, Eigen::Vector3d::Zero(),
                           J);
     return J * plant_.v();
   }
   ArmPlant plant_;
   Eigen::Isometry3d X_NT_;
+  mutable control::RobotData data_ = control::MakeData(plant_.model());  // Twist's buffers
 };
 
 }  // namespace

@@ -213,8 +213,7 @@ std::vector<Eigen::Vector3d> PartOutline_T(const io::Task& task, double half_wid
 
 }  // namespace
 
-std::string RolloutSvg(const RolloutReport& report, const control::Plan& plan,
-                       const io::Task& task) {
+std::string RolloutSvg(const RolloutReport& report, const io::Task& task) {
   const std::vector<TraceSample>& trace = report.result.trace;
   FM_DEMAND(!trace.empty(), "the rollout recorded no trace");
   const bool planar = report.dimension == 2;
@@ -304,7 +303,6 @@ std::string RolloutSvg(const RolloutReport& report, const control::Plan& plan,
       "contact moment about O", {kScenePanel, half_h, right_w, half_h});
   moments.DrawAxes();
   moments.Polyline(moment, {.stroke = "#2ca02c", .stroke_width = 1.5});
-  (void)plan;
   return svg.Finish();
 }
 

@@ -34,7 +34,6 @@ std::string RolloutText(const RolloutReport& report, const control::Plan& plan);
 // phase, contact state. Demands a recorded trace.
 std::string RolloutTraceCsv(const RolloutReport& report, const control::Plan& plan);
 // Demands a recorded trace.
-std::string RolloutSvg(const RolloutReport& report, const control::Plan& plan,
-                       const io::Task& task);
+std::string RolloutSvg(const RolloutReport& report, const io::Task& task);
 
 }  // namespace finemotion::sim
