@@ -87,7 +87,6 @@ bool HybridControllerOptions::IsValid(std::string* why) const {
   if (!(control_period > 0 && std::isfinite(control_period))) {
     return fail("control_period must be positive and finite (s)");
   }
-  if (!p_LW.allFinite()) return fail("p_LW has a non-finite value");
   if (!p_LS.allFinite()) return fail("p_LS has a non-finite value");
   if (!R_LS.allFinite() ||
       (R_LS.transpose() * R_LS - Matrix3d::Identity()).cwiseAbs().maxCoeff() > kRotationTol ||
@@ -136,6 +135,7 @@ HybridController::HybridController(RobotModel model_estimate, HybridControllerOp
   frame_ = CheckOptions(options_);
   data_ = MakeData(model_);
   os_ = MakeOperationalSpaceModel(model_);
+  os_.keep_factors = false;  // the null-space posture goes through Λ J0 q̈0, not L
   tau_.setZero(model_.nv);
   last_safe_tau_.setZero(model_.nv);
   scratch_.setZero(model_.nv);
@@ -235,12 +235,13 @@ const HybridStepSummary& HybridController::Step(double t,
   CalcJointSpaceModel(model_, q, v, data_);
   const Eigen::Isometry3d X_WL = CalcLinkPose(model_, data_, frame_);
   EvaluateTask(task_, t, X_WL, setpoint_);
-  // At W, then moved to O in place (eqs. 17–18: no new dynamics evaluation, no copy).
-  CalcOperationalSpaceModel(model_, data_, frame_, o.p_LW, v, o.operational_space, os_);
+  // Straight at O: O is known (from the pose) before the task-space model is needed, and
+  // J0 at O costs what J0 at any other point costs, so evaluating at a fixed W and moving
+  // by eqs. 17–18 (MoveReferencePoint) would only add the move.
+  CalcOperationalSpaceModel(model_, data_, frame_, setpoint_.p_LO, v, o.operational_space, os_);
   if (os_.status == OperationalSpaceStatus::kMassMatrixSingular) {
     return Hold(HybridFault::kMassMatrixSingular, tau);
   }
-  MoveReferencePoint(os_, setpoint_.p_WO, os_);
   summary_.near_singular = os_.status == OperationalSpaceStatus::kNearSingular;
   summary_.min_pivot = os_.min_pivot;
   summary_.p_WO = setpoint_.p_WO;
@@ -301,16 +302,19 @@ const HybridStepSummary& HybridController::Step(double t,
     };
     // Only the force-direction part Ω̃ F*_a acts; saturate that part.
     const Matrix3d P = setpoint_.omega_tilde.block<3, 3>(3 * part, 3 * part);
-    Vector3d out = P * output(trial);
+    Vector3d u = output(trial);
+    Vector3d out = P * u;
     if (out.norm() > max_out[part] && e3.dot(trial - held) > 0) {
       trial = held;  // conditional integration: do not wind up into the saturation
       summary_.integrator_clamped = true;
-      out = P * output(trial);
+      u = output(trial);
+      out = P * u;
     }
+    const Vector3d unsaturated = out;
     if (ClipNorm(out, max_out[part])) summary_.force_saturated = true;
     integral_.segment<3>(3 * part) = trial;
     // Keep the position-direction part of F*_a as computed (Ω̃ removes it anyway).
-    f_star_a.segment<3>(3 * part) = output(trial) - P * output(trial) + out;
+    f_star_a.segment<3>(3 * part) = u - unsaturated + out;
   }
 
   // F*_s = −k_vf ẋ.

@@ -26,9 +26,6 @@ namespace finemotion::control {
 struct HybridControllerOptions {
   double control_period = 1e-3;  // s: the step of the force integrator
   int frame = -1;                // controlled link L (a frame index); −1: model.tip_frame
-  // W, the point of L where the dynamics are evaluated each step (m, in L); O is reached
-  // from it by eqs. 17–18.
-  Eigen::Vector3d p_LW = Eigen::Vector3d::Zero();
   // The wrist force/torque sensor frame S in L: it measures the wrench the object applies
   // to its environment, at S's origin, in S's axes.
   Eigen::Matrix3d R_LS = Eigen::Matrix3d::Identity();

@@ -100,16 +100,18 @@ struct MassFactor {
   double inv_sqrt_d[kMaxDof];
 };
 
-// A (n × n, lower part read) → f, and L = U D^½ into `L`. False when A is not positive
-// definite (a pivot at or below kMassPivotTol of A's largest diagonal, or not a number).
-// Right-looking, as LdltPivots.
-bool FactorMassMatrix(const MatrixX& A, MassFactor& f, MatrixX& L) {
-  const int n = static_cast<int>(A.rows());
-  L.resize(n, n);
+// A (n × n, lower part read) → f, and L = U D^½ into `L` when keep_l. False when A is not
+// positive definite (a pivot at or below kMassPivotTol of A's largest diagonal, or not a
+// number). Right-looking, as LdltPivots. N > 0 is n known at compile time (every loop bound
+// a constant the compiler unrolls); N = 0 reads n from A.
+template <int N>
+bool FactorMassMatrix(const MatrixX& A, MassFactor& f, bool keep_l, MatrixX& L) {
+  const int n = N > 0 ? N : static_cast<int>(A.rows());
+  if (keep_l) L.resize(n, n);
   double scale = 0;
   for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(A(i, i)));
   if (!(scale > 0) || !std::isfinite(scale)) {
-    L.setZero();
+    if (keep_l) L.setZero();
     return false;
   }
   const double min_pivot = kMassPivotTol * scale;
@@ -120,7 +122,7 @@ bool FactorMassMatrix(const MatrixX& A, MassFactor& f, MatrixX& L) {
   for (int j = 0; j < n; ++j) {
     const double d = W[j][j];
     if (!(d > min_pivot)) {
-      L.setZero();
+      if (keep_l) L.setZero();
       return false;
     }
     const double inv = 1 / d;  // the only use of the divide unit on the pivots' chain
@@ -140,6 +142,7 @@ bool FactorMassMatrix(const MatrixX& A, MassFactor& f, MatrixX& L) {
     f.sqrt_d[i] = std::sqrt(f.sqrt_d[i]);
     f.inv_sqrt_d[i] = f.sqrt_d[i] * f.inv_d[i];
   }
+  if (!keep_l) return true;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < j; ++i) L(i, j) = 0;
     L(j, j) = f.sqrt_d[j];
@@ -148,11 +151,14 @@ bool FactorMassMatrix(const MatrixX& A, MassFactor& f, MatrixX& L) {
   return true;
 }
 
-template <int M>
+// The task model from A's factor: M task rows, N as in FactorMassMatrix.
+template <int M, int N>
 void CalcTaskModel(const MassFactor& f, const VectorX& b, const VectorX& g,
                    const Eigen::Ref<const Eigen::VectorXd>& v,
                    const OperationalSpaceOptions& options, OperationalSpaceModel& os) {
-  const int n = os.nv;
+  const int n = N > 0 ? N : os.nv;
+  // J0 has exactly M rows: a fixed-row view reads its columns without runtime strides.
+  const Eigen::Map<const Eigen::Matrix<double, M, Eigen::Dynamic>> J(os.J.data(), M, n);
   // Z = U⁻¹ [J0ᵀ  b  g] by forward substitution, row by row (rows are short: M + 2, fixed
   // size), then Y = D^-½ Z = L⁻¹ [J0ᵀ b g]. Its Gram matrix YᵀY holds J0 A⁻¹ J0ᵀ, J0 A⁻¹ b
   // and J0 A⁻¹ g (only those M × (M + 2) entries are summed, one rank-1 update per row).
@@ -162,17 +168,18 @@ void CalcTaskModel(const MassFactor& f, const VectorX& b, const VectorX& g,
   // scalar at a time, which costs as much as a rank-1 update here.
   Eigen::Matrix<double, M, M + 2> G;
   if (n == 0) G.setZero();
-  os.Y.resize(n, M);
+  const bool keep_y = os.keep_factors;
+  if (keep_y) os.Y.resize(n, M);
   for (int i = 0; i < n; ++i) {
     Row row;
-    row.template head<M>() = os.J.col(i).transpose();
+    row.template head<M>() = J.col(i).transpose();
     row(M) = b(i);
     row(M + 1) = g(i);
     const double* Ui = f.U[i];
     for (int k = 0; k < i; ++k) row -= Ui[k] * Z.row(k);
     Z.row(i) = row;
     const Row y = row * f.inv_sqrt_d[i];
-    os.Y.row(i) = y.template head<M>();
+    if (keep_y) os.Y.row(i) = y.template head<M>();
     if (i == 0) {
       G.noalias() = y.template head<M>().transpose() * y;
     } else {
@@ -217,14 +224,27 @@ void CalcTaskModel(const MassFactor& f, const VectorX& b, const VectorX& g,
   os.lambda = lambda;
   os.mu = lambda * (ja_b - jdot_v);
   os.p = lambda * ja_g;
-  os.twist.noalias() = os.J.lazyProduct(v);
+  Vec<M> twist = Vec<M>::Zero();
+  for (int j = 0; j < n; ++j) twist += J.col(j) * v(j);
+  os.twist = twist;
+}
+
+// FactorMassMatrix then CalcTaskModel; false when A is not positive definite.
+template <int M, int N>
+bool CalcModel(const MatrixX& A, const VectorX& b, const VectorX& g,
+               const Eigen::Ref<const Eigen::VectorXd>& v, const OperationalSpaceOptions& options,
+               OperationalSpaceModel& os) {
+  MassFactor factor;
+  if (!FactorMassMatrix<N>(A, factor, os.keep_factors, os.L)) return false;
+  CalcTaskModel<M, N>(factor, b, g, v, options, os);
+  return true;
 }
 
 void ZeroOutputs(OperationalSpaceModel& os) {
   os.lambda.setZero(os.dim, os.dim);
   os.mu.setZero(os.dim);
   os.p.setZero(os.dim);
-  os.Y.setZero(os.nv, os.dim);
+  if (os.keep_factors) os.Y.setZero(os.nv, os.dim);
   os.min_pivot = 0;
 }
 
@@ -305,17 +325,21 @@ void CalcOperationalSpaceModel(const Jacobian& J0, const Vector6& jdot_v,
   SelectTaskRows(os.dim, J0, os.J);
   SelectTaskRows(os.dim, jdot_v, os.jdot_v);
   os.p_WP = p_WP;
-  MassFactor factor;
-  if (!FactorMassMatrix(A, factor, os.L)) {
+  // The built-in shapes with their sizes fixed at compile time (spatial free body and 6-axis
+  // arms, arm7, planar3r and the planar free body), any other through the runtime-n path.
+  bool ok;
+  if (os.dim == 6) {
+    ok = os.nv == 6   ? CalcModel<6, 6>(A, b, g, v, options, os)
+         : os.nv == 7 ? CalcModel<6, 7>(A, b, g, v, options, os)
+                      : CalcModel<6, 0>(A, b, g, v, options, os);
+  } else {
+    ok = os.nv == 3 ? CalcModel<3, 3>(A, b, g, v, options, os)
+                    : CalcModel<3, 0>(A, b, g, v, options, os);
+  }
+  if (!ok) {
     os.status = OperationalSpaceStatus::kMassMatrixSingular;
     ZeroOutputs(os);
     os.twist.noalias() = os.J.lazyProduct(v);
-    return;
-  }
-  if (os.dim == 6) {
-    CalcTaskModel<6>(factor, b, g, v, options, os);
-  } else {
-    CalcTaskModel<3>(factor, b, g, v, options, os);
   }
 }
 
@@ -364,7 +388,7 @@ void MoveReferencePoint(const OperationalSpaceModel& at_w, const Eigen::Vector3d
     p.tail<3>() -= e.cross(Vector3d(p.head<3>()));
     out.p = p;
     // Y = L⁻¹ Jᵀ = Y_w Mᵀ: the linear columns gain the angular columns times [e]×ᵀ.
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n && at_w.keep_factors; ++i) {
       const Vector3d yw = at_w.Y.block<1, 3>(i, 3).transpose();
       out.Y.block<1, 3>(i, 0) += yw.cross(e).transpose();
     }
@@ -376,6 +400,8 @@ void MoveReferencePoint(const OperationalSpaceModel& at_w, const Eigen::Vector3d
   for (int j = 0; j < n; ++j) {
     out.J(0, j) -= ey * at_w.J(2, j);
     out.J(1, j) += ex * at_w.J(2, j);
+  }
+  for (int j = 0; j < n && at_w.keep_factors; ++j) {
     out.Y(j, 0) -= ey * at_w.Y(j, 2);
     out.Y(j, 1) += ex * at_w.Y(j, 2);
   }
@@ -401,6 +427,7 @@ void ProjectToNullSpace(const OperationalSpaceModel& os,
                         Eigen::Ref<Eigen::VectorXd> tau_null) {
   FM_DEMAND(tau0.size() == os.nv && tau_null.size() == os.nv,
             "ProjectToNullSpace: torques must have nv entries");
+  FM_DEMAND(os.keep_factors, "ProjectToNullSpace: the model was computed without its factors");
   const int n = os.nv;
   // J̄ᵀ Γ0 = Λ J0 A⁻¹ Γ0 = Λ Yᵀ (L⁻¹ Γ0).
   VectorX z(n);

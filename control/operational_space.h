@@ -70,6 +70,9 @@ struct OperationalSpaceModel {
   TaskVector p;       // dim: p0
   // For the null-space projection and for moving the point (filled by
   // CalcOperationalSpaceModel, carried along by MoveReferencePoint):
+  // keep_factors = false skips them (a controller that never projects through L saves the
+  // stores); ProjectToNullSpace then refuses the model.
+  bool keep_factors = true;
   MatrixX L;          // nv × nv: Cholesky factor of A (lower), A = L Lᵀ
   JointTaskMatrix Y;  // nv × dim: L⁻¹ J0ᵀ
 };

@@ -160,17 +160,22 @@ void ValidateTaskSpecification(const TaskSpecification& spec, bool planar) {
 void CalcSelectionMatrices(const Matrix3d& S_f, const Matrix3d& S_tau, const Vector3d& sigma_f,
                            const Vector3d& sigma_tau, Matrix6& omega, Matrix6& omega_tilde) {
   // Sᵀ Σ S = Σ_i σ_i s_i s_iᵀ with s_i the i-th row of S (the i-th frame axis in W): a sum of
-  // three rank-one projectors, so Ω + Ω̃ = Sᵀ S = I whatever σ.
+  // rank-one projectors over the position-controlled axes. Since Sᵀ S = I, Ω̃ = Sᵀ (I − Σ) S
+  // = I − Ω, which is how it is formed: Ω + Ω̃ = I holds exactly, not to rounding.
+  auto block = [](const Matrix3d& S, const Vector3d& sigma) {
+    Matrix3d P = Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      if (sigma(i) != 0) P.noalias() += S.row(i).transpose() * S.row(i);
+    }
+    return P;
+  };
+  const Matrix3d P_f = block(S_f, sigma_f), P_tau = block(S_tau, sigma_tau);
   omega.setZero();
   omega_tilde.setZero();
-  for (int i = 0; i < 3; ++i) {
-    const Vector3d a = S_f.row(i).transpose();
-    const Matrix3d P = a * a.transpose();
-    (sigma_f(i) != 0 ? omega : omega_tilde).topLeftCorner<3, 3>() += P;
-    const Vector3d b = S_tau.row(i).transpose();
-    const Matrix3d Q = b * b.transpose();
-    (sigma_tau(i) != 0 ? omega : omega_tilde).bottomRightCorner<3, 3>() += Q;
-  }
+  omega.topLeftCorner<3, 3>() = P_f;
+  omega.bottomRightCorner<3, 3>() = P_tau;
+  omega_tilde.topLeftCorner<3, 3>() = Matrix3d::Identity() - P_f;
+  omega_tilde.bottomRightCorner<3, 3>() = Matrix3d::Identity() - P_tau;
 }
 
 Eigen::Matrix3d PlanarBlock(const Matrix6& m) {

@@ -84,13 +84,12 @@ TEST(Allocation, CalcCallsDoNotAllocate) {
 }
 
 TEST(Allocation, HybridControllerStepDoesNotAllocate) {
-  // The whole control step: joint-space model, operational-space model at W, the move to O
-  // (eqs. 17–18), the task rules, the law, the null-space posture, the limits; also on the
+  // The whole control step: joint-space model, the task rules, the operational-space model
+  // at O, the law, the null-space posture, the limits; also on the
   // regularised path (PUMA wrist singularity, q5 = 0) and the fault path.
   for (const char* name : {"arm7", "puma560", "planar3r", "free", "free2d"}) {
     const RobotModel model = LoadRobot(name);
     HybridControllerOptions options;
-    options.p_LW = Eigen::Vector3d(0.01, 0.02, 0);
     options.max_joint_torque = VectorX::Constant(model.nv, 50.0);
     if (model.kind == RobotKind::kTree) {
       options.posture = VectorX::Zero(model.nq);

@@ -86,7 +86,6 @@ TEST(HybridController, PositionStepFollowsTheSecondOrderResponse) {
     const RobotModel model = LoadRobot("free");
     Plant plant(model, FreeBodyAt(Eigen::Vector3d::Zero()));
     HybridControllerOptions options = Options(kOmega, zeta);
-    options.p_LW = Eigen::Vector3d(-0.03, 0.02, 0.0);
     HybridController controller(model, options);
     TaskSpecification task;
     task.reference_point.p_LO0 = Eigen::Vector3d(0.02, -0.01, 0.05);

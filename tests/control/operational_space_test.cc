@@ -179,6 +179,34 @@ TEST(OperationalSpace, MovingTheDecouplingPointEqualsDirectRecomputation) {
   }
 }
 
+TEST(OperationalSpace, WithoutFactorsTheModelIsTheSame) {
+  // keep_factors = false (the controller's setting) skips L and Y only: every other output is
+  // bit-identical, and ProjectToNullSpace, which needs them, refuses the model.
+  std::mt19937 rng(2024);
+  for (const auto& [name, model] : test_support::AllModels()) {
+    RobotData data = MakeData(model);
+    OperationalSpaceModel full = MakeOperationalSpaceModel(model), lean = full;
+    lean.keep_factors = false;
+    for (int k = 0; k < Samples(20); ++k) {
+      const State s = RandomState(model, rng);
+      const Eigen::Vector3d p_LO = RandomPoint(rng, model.planar);
+      CalcJointSpaceModel(model, s.q, s.v, data);
+      CalcOperationalSpaceModel(model, data, model.tip_frame, p_LO, s.v, {}, full);
+      CalcOperationalSpaceModel(model, data, model.tip_frame, p_LO, s.v, {}, lean);
+      EXPECT_EQ(full.status, lean.status) << name;
+      EXPECT_EQ(full.min_pivot, lean.min_pivot) << name;
+      EXPECT_EQ(full.J, lean.J) << name;
+      EXPECT_EQ(full.twist, lean.twist) << name;
+      EXPECT_EQ(full.lambda, lean.lambda) << name;
+      EXPECT_EQ(full.mu, lean.mu) << name;
+      EXPECT_EQ(full.p, lean.p) << name;
+    }
+    const VectorX tau0 = VectorX::Ones(model.nv);
+    VectorX out(model.nv);
+    EXPECT_ANY_THROW(ProjectToNullSpace(lean, tau0, out)) << name;
+  }
+}
+
 TEST(OperationalSpace, NullSpaceTorqueProducesNoTaskAcceleration) {
   // Dynamic consistency (Khatib 1987): J A⁻¹ (I − Jᵀ J̄ᵀ) Γ0 = 0 for any Γ0, so the posture
   // torque of the 7-DOF arm does not accelerate the task; and it is not zero (a projector
