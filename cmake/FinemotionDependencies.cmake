@@ -13,6 +13,12 @@ find_package(fcl 0.7 REQUIRED CONFIG)
 find_package(yaml-cpp 0.7 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)
+# NLopt ships two configs (nlopt and nlopt_cxx); which one a plain find_package meets depends
+# on the search order, so pin the C++ one (the planner's robust choice uses its nlopt.hpp).
+if(NOT NLopt_DIR)
+  set(NLopt_DIR "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx")
+endif()
+find_package(NLopt 2.7 REQUIRED CONFIG)
 # urdfdom: the URDF loader (control/urdf_loader.cc, private); its config gives imported
 # targets urdfdom::urdfdom_model (and brings console_bridge and urdfdom_headers).
 find_package(urdfdom REQUIRED CONFIG)

@@ -8,6 +8,7 @@ packages=(
   build-essential cmake            # compiler, CMake >= 3.25, CTest
   libeigen3-dev                    # Eigen 3.4: poses, small matrices
   libcgal-dev                      # exact convex regions (rotation zones)
+  libnlopt-cxx-dev                 # planner: robust choice of O (semi-infinite max-min)
   libfcl-dev libccd-dev            # mesh contact (contact/fcl_contact.cc)
   libyaml-cpp-dev                  # task files
   nlohmann-json3-dev               # JSON reports and plans
