@@ -29,21 +29,9 @@ inline constexpr std::string_view kPlanFormat = "finemotion.plan/1";
 inline constexpr std::string_view kSuccessTarget = "success";
 inline constexpr std::string_view kFailureTarget = "failure";
 
-// The gains of the hybrid controller a plan may set; defaults are those of
-// HybridControllerOptions (control/hybrid_controller.h), where each is explained.
-struct ControllerGains {
-  double kp_position = 400;     // 1/s²
-  double kv_position = 40;      // 1/s
-  double kp_orientation = 400;  // 1/s²
-  double kv_orientation = 40;   // 1/s
-  double force_kp = 0;          // dimensionless
-  double force_ki = 10;         // 1/s
-  double moment_kp = 0;         // dimensionless
-  double moment_ki = 10;        // 1/s
-  double kvf_force = 20;        // 1/s
-  double kvf_moment = 20;       // 1/s
-  bool operator==(const ControllerGains&) const = default;
-};
+// The gains of the hybrid controller a plan may set. The struct lives in io/task.h because a
+// task file's `controller` section sets them too, and io is below control.
+using ControllerGains = io::ControllerGains;
 
 // Writes every gain of `gains` into `options`, leaving its other fields alone.
 void ApplyGains(const ControllerGains& gains, HybridControllerOptions& options);

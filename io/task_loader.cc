@@ -2,8 +2,8 @@
 
 // One parse function per section, each over a MapReader (io/detail/yaml_reader.h) that
 // declares the section's keys, reads them and rejects what it did not read. Adding a
-// section (robot, controller, limits, success) is: its keys in kTaskKeys, a Parse<Section>
-// function here, one call in ParseTask, a member in Task, a part in docs/task-file.md.
+// section is: its keys in kTaskKeys, a Parse<Section> function here, one call in ParseTask, a
+// member in Task, a part in docs/task-file.md and its keys in io/task_schema.cc.
 //
 // Messages echo values as the user wrote them (MapReader::Text), never recomputed SI
 // numbers: the user must find the text in the file.
@@ -14,9 +14,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -38,13 +40,42 @@ using geometry::PegShape;
 // The keys of each section, a public contract (docs/task-file.md): never rename one within a
 // format version.
 constexpr auto kTaskKeys = std::to_array<std::string_view>(
-    {"finemotion", "task", "dimension", "peg", "hole", "base", "contact", "uncertainty"});
+    {"finemotion", "task", "dimension", "peg", "hole", "base", "contact", "uncertainty", "robot",
+     "controller", "limits", "success"});
 constexpr auto kPegKeys = std::to_array<std::string_view>({"shape", "radius", "length", "mass"});
 constexpr auto kHoleKeys =
     std::to_array<std::string_view>({"shape", "radius", "depth", "chamfer", "chamfer_angle"});
 constexpr auto kBaseKeys = std::to_array<std::string_view>({"shape", "radius", "depth"});
 constexpr auto kContactKeys = std::to_array<std::string_view>({"friction"});
 constexpr auto kUncertaintyKeys = std::to_array<std::string_view>({"position", "orientation"});
+constexpr auto kControllerKeys = std::to_array<std::string_view>(
+    {"rate", "kp_position", "kv_position", "kp_orientation", "kv_orientation", "force_kp",
+     "force_ki", "moment_kp", "moment_ki", "kvf_force", "kvf_moment"});
+constexpr auto kLimitsKeys = std::to_array<std::string_view>({"force", "moment", "time"});
+constexpr auto kSuccessKeys =
+    std::to_array<std::string_view>({"depth", "tilt", "sliding", "flush_tilt"});
+
+// Each gain's key (its ControllerGains field name, after "rate" in kControllerKeys) and unit:
+// the kp of a motion loop multiplies an error (1/s²), a kv or kvf a velocity (1/s), a force
+// or moment ki an integral over time (1/s); a force or moment kp is a ratio of wrenches.
+struct GainKey {
+  std::string_view key;
+  double ControllerGains::*member;
+  Quantity quantity;
+};
+constexpr std::array<GainKey, 10> kGainKeys = {{
+    {"kp_position", &ControllerGains::kp_position, Quantity::kFrequencySquared},
+    {"kv_position", &ControllerGains::kv_position, Quantity::kFrequency},
+    {"kp_orientation", &ControllerGains::kp_orientation, Quantity::kFrequencySquared},
+    {"kv_orientation", &ControllerGains::kv_orientation, Quantity::kFrequency},
+    {"force_kp", &ControllerGains::force_kp, Quantity::kDimensionless},
+    {"force_ki", &ControllerGains::force_ki, Quantity::kFrequency},
+    {"moment_kp", &ControllerGains::moment_kp, Quantity::kDimensionless},
+    {"moment_ki", &ControllerGains::moment_ki, Quantity::kFrequency},
+    {"kvf_force", &ControllerGains::kvf_force, Quantity::kFrequency},
+    {"kvf_moment", &ControllerGains::kvf_moment, Quantity::kFrequency},
+}};
+static_assert(kGainKeys.size() + 1 == kControllerKeys.size(), "every gain is a controller key");
 
 constexpr std::array<PegShape, 3> kPegShapes = {PegShape::kRectangle, PegShape::kCylinder,
                                                 PegShape::kBox};
@@ -54,6 +85,14 @@ constexpr std::array<std::string_view, 1> kBaseShapes = {"plate"};
 
 constexpr double kDefaultChamferAngle = std::numbers::pi / 4;  // 45 deg, the usual chamfer
 constexpr double kRightAngle = std::numbers::pi / 2;
+// Above this a control rate is a unit slip (1000 kHz meant as 1000 Hz), not a controller:
+// robot interfaces and wrist F/T sensors run at 1 to 10 kHz.
+constexpr double kMaxControlRate = 100e3;  // Hz
+// Success depth when the task gives none: deep enough that the bore guides the peg (it has
+// passed the two-point contact region of a 0.5 deg tilt for the shipped tasks), short of the
+// bottom, which a peg held in force control may never quite reach.
+constexpr double kDefaultSuccessDepthFraction = 2.0 / 3.0;
+constexpr std::string_view kUrdfSuffix = ".urdf";
 
 struct FileCloser {
   void operator()(std::FILE* stream) const { std::fclose(stream); }
@@ -91,6 +130,13 @@ std::string NamesForDimension(const std::array<Shape, N>& shapes, int dimension)
 double RequiredPositive(MapReader& map, std::string_view key, Quantity quantity) {
   const double value = map.RequiredQuantity(key, quantity);
   if (!(value > 0)) map.Fail(key, map.Text(key) + " must be positive");
+  return value;
+}
+
+double OptionalPositive(MapReader& map, std::string_view key, Quantity quantity,
+                        double default_si) {
+  const double value = map.OptionalQuantity(key, quantity, default_si);
+  if (map.Has(key) && !(value > 0)) map.Fail(key, map.Text(key) + " must be positive");
   return value;
 }
 
@@ -250,6 +296,141 @@ Uncertainty ParseUncertainty(MapReader& map) {
   return uncertainty;
 }
 
+// "free, puma560, arm7 or a URDF file (*.urdf)": what `robot:` takes in a task of
+// `dimension`.
+std::string RobotChoices(int dimension) {
+  const std::span<const std::string_view> names = TaskRobotNames(dimension);
+  std::vector<std::string> choices(names.begin(), names.end());
+  if (dimension == 3) choices.push_back("a URDF file (*" + std::string(kUrdfSuffix) + ")");
+  std::string text;
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    if (i > 0) text += i + 1 == choices.size() ? " or " : ", ";
+    text += choices[i];
+  }
+  return text;
+}
+
+// `file` is the task file, against whose directory a relative URDF path is resolved (the
+// task and its robot travel together, whatever the working directory).
+TaskRobot ParseRobot(const ValueReader& value, int dimension, const std::string& file) {
+  if (!value.node().IsScalar()) {
+    value.Fail("expects " + RobotChoices(dimension) + ", got " + value.Describe());
+  }
+  const std::string& text = value.node().Scalar();
+  const std::span<const std::string_view> names = TaskRobotNames(dimension);
+  if (std::find(names.begin(), names.end(), text) != names.end()) return TaskRobot{text, ""};
+
+  if (text.size() > kUrdfSuffix.size() && text.ends_with(kUrdfSuffix)) {
+    if (dimension != 3) {
+      value.Fail(value.Describe() + " is a URDF robot, but a dimension-2 task takes " +
+                 RobotChoices(dimension));
+    }
+    const std::filesystem::path written(text);
+    const std::filesystem::path resolved =
+        (written.is_absolute() ? written : std::filesystem::path(file).parent_path() / written)
+            .lexically_normal();
+    std::error_code error;  // a path that cannot be examined is reported as not found
+    const std::filesystem::file_status status = std::filesystem::status(resolved, error);
+    if (status.type() == std::filesystem::file_type::directory) {
+      value.Fail(value.Describe() + " is a directory, not a URDF file");
+    }
+    if (!std::filesystem::exists(status)) {
+      value.Fail(value.Describe() + ": file not found (looked for " + resolved.string() +
+                 ", relative to the task file's directory)");
+    }
+    return TaskRobot{"urdf", resolved.string()};
+  }
+
+  const int other = dimension == 2 ? 3 : 2;
+  const std::span<const std::string_view> other_names = TaskRobotNames(other);
+  if (std::find(other_names.begin(), other_names.end(), text) != other_names.end()) {
+    value.Fail(value.Describe() + " is a robot for dimension-" + std::to_string(other) +
+               " tasks, but dimension is " + std::to_string(dimension) + "; use " +
+               RobotChoices(dimension));
+  }
+  if (text == "free2d") {
+    value.Fail(value.Describe() +
+               " is spelt free in a task file (the free body of the task's dimension)");
+  }
+  std::string message = value.Describe() + " is not " + RobotChoices(dimension);
+  std::vector<std::string> candidates(names.begin(), names.end());
+  if (const auto nearest = detail::SuggestNearest(text, candidates)) {
+    message += "; did you mean '" + std::string(*nearest) + "'?";
+  }
+  value.Fail(message);
+}
+
+TaskController ParseController(MapReader& map) {
+  TaskController controller;
+  controller.rate = OptionalPositive(map, "rate", Quantity::kFrequency, controller.rate);
+  if (controller.rate > kMaxControlRate) {
+    map.Fail("rate", map.Text("rate") + " exceeds 100 kHz, the fastest control rate taken");
+  }
+  for (const GainKey& gain : kGainKeys) {
+    double& value = controller.gains.*gain.member;
+    value = OptionalNonNegative(map, gain.key, gain.quantity, value);
+  }
+  map.Finish();
+  return controller;
+}
+
+TaskLimits ParseLimits(MapReader& map) {
+  TaskLimits limits;
+  limits.force = OptionalPositive(map, "force", Quantity::kForce, limits.force);
+  limits.moment = OptionalPositive(map, "moment", Quantity::kMoment, limits.moment);
+  limits.time = OptionalPositive(map, "time", Quantity::kTime, limits.time);
+  map.Finish();
+  return limits;
+}
+
+// Rejects the keys of `keys` present in `map`: they belong to a task of kind `owner`.
+void RejectOtherKindsKeys(const MapReader& map, std::span<const std::string_view> keys,
+                          TaskKind owner, std::string_view own_keys) {
+  for (std::string_view key : keys) {
+    if (!map.Has(key)) continue;
+    const TaskKind other =
+        owner == TaskKind::kStacking ? TaskKind::kPegInHole : TaskKind::kStacking;
+    map.Fail(key, map.Text(key) + ": only a " + std::string(ToString(owner)) + " task takes " +
+                      std::string(key) + "; a " + std::string(ToString(other)) + " task takes " +
+                      std::string(own_keys));
+  }
+}
+
+// `success_map` is the section if the file has one; `hole_map` is the hole section (set iff
+// the task is peg_in_hole), for echoing hole.depth in messages.
+TaskSuccess ParseSuccess(std::optional<MapReader>& success_map, const Task& task,
+                         const std::optional<MapReader>& hole_map) {
+  TaskSuccess success;
+  constexpr std::array<std::string_view, 2> kPegInHoleKeys = {"depth", "tilt"};
+  constexpr std::array<std::string_view, 2> kStackingKeys = {"sliding", "flush_tilt"};
+  if (task.kind == TaskKind::kPegInHole) {
+    success.sliding = success.flush_tilt = 0;  // not used: 0, as a plan file has them
+    success.depth = kDefaultSuccessDepthFraction * task.hole->depth;
+    if (!success_map) return success;
+    MapReader& map = *success_map;
+    RejectOtherKindsKeys(map, kStackingKeys, TaskKind::kStacking, "depth and tilt");
+    success.depth = OptionalPositive(map, "depth", Quantity::kLength, success.depth);
+    if (success.depth > task.hole->depth) {
+      map.Fail("depth", map.Text("depth") + " exceeds hole.depth (" + hole_map->Text("depth") +
+                            "); the peg cannot go deeper than the hole");
+    }
+    success.tilt = map.OptionalQuantity("tilt", Quantity::kAngle, success.tilt);
+    if (map.Has("tilt")) CheckBelowRightAngle(map, "tilt", success.tilt, /*zero_allowed=*/false);
+  } else {
+    success.depth = success.tilt = 0;
+    if (!success_map) return success;
+    MapReader& map = *success_map;
+    RejectOtherKindsKeys(map, kPegInHoleKeys, TaskKind::kPegInHole, "sliding and flush_tilt");
+    success.sliding = OptionalPositive(map, "sliding", Quantity::kLength, success.sliding);
+    success.flush_tilt = map.OptionalQuantity("flush_tilt", Quantity::kAngle, success.flush_tilt);
+    if (map.Has("flush_tilt")) {
+      CheckBelowRightAngle(map, "flush_tilt", success.flush_tilt, /*zero_allowed=*/false);
+    }
+  }
+  success_map->Finish();
+  return success;
+}
+
 }  // namespace
 
 Task ParseTask(std::string_view yaml_text, std::string_view source_name) {
@@ -268,14 +449,15 @@ Task ParseTask(std::string_view yaml_text, std::string_view source_name) {
   MapReader peg_map = root.RequiredMap("peg", kPegKeys);
   task.peg = ParsePeg(peg_map, task.dimension);
 
+  std::optional<MapReader> hole_map;
   if (task.kind == TaskKind::kPegInHole) {
     if (root.Has("base")) {
       root.Fail("base",
                 "a peg_in_hole task has no base; describe the part with the hole "
                 "in 'hole'");
     }
-    MapReader hole_map = root.RequiredMap("hole", kHoleKeys);
-    task.hole = ParseHole(hole_map, task.peg, peg_map, task.dimension);
+    hole_map = root.RequiredMap("hole", kHoleKeys);
+    task.hole = ParseHole(*hole_map, task.peg, peg_map, task.dimension);
   } else {
     if (root.Has("hole")) {
       root.Fail("hole",
@@ -293,6 +475,19 @@ Task ParseTask(std::string_view yaml_text, std::string_view source_name) {
           root.OptionalMap("uncertainty", kUncertaintyKeys)) {
     task.uncertainty = ParseUncertainty(*uncertainty_map);
   }
+
+  // The sections on how the task is run, all optional: their defaults suit the examples.
+  if (std::optional<ValueReader> robot = root.Optional("robot")) {
+    task.robot = ParseRobot(*robot, task.dimension, file);
+  }
+  if (std::optional<MapReader> controller_map = root.OptionalMap("controller", kControllerKeys)) {
+    task.controller = ParseController(*controller_map);
+  }
+  if (std::optional<MapReader> limits_map = root.OptionalMap("limits", kLimitsKeys)) {
+    task.limits = ParseLimits(*limits_map);
+  }
+  std::optional<MapReader> success_map = root.OptionalMap("success", kSuccessKeys);
+  task.success = ParseSuccess(success_map, task, hole_map);
 
   root.Finish();
   return task;

@@ -45,6 +45,11 @@ constexpr Unit kUnits[] = {
     {"N*m", Quantity::kMoment, 1.0},
     {"s", Quantity::kTime, 1.0},
     {"ms", Quantity::kTime, 1e-3},
+    {"Hz", Quantity::kFrequency, 1.0},
+    {"kHz", Quantity::kFrequency, 1e3},
+    {"1/s", Quantity::kFrequency, 1.0},
+    {"1/s^2", Quantity::kFrequencySquared, 1.0},
+    {"1/s\u00B2", Quantity::kFrequencySquared, 1.0},  // 1/s², SUPERSCRIPT TWO
 };
 // clang-format on
 
@@ -117,6 +122,8 @@ std::string_view ToString(Quantity quantity) {
     case Quantity::kForce: return "force";
     case Quantity::kMoment: return "moment";
     case Quantity::kTime: return "time";
+    case Quantity::kFrequency: return "frequency";
+    case Quantity::kFrequencySquared: return "squared frequency";
     case Quantity::kDimensionless: return "dimensionless number";
   }
   FM_DEMAND(false, "unknown Quantity");
@@ -130,9 +137,19 @@ std::string_view SiUnit(Quantity quantity) {
     case Quantity::kForce: return "N";
     case Quantity::kMoment: return "N m";
     case Quantity::kTime: return "s";
+    case Quantity::kFrequency: return "1/s";
+    case Quantity::kFrequencySquared: return "1/s^2";
     case Quantity::kDimensionless: return "";
   }
   FM_DEMAND(false, "unknown Quantity");
+}
+
+std::vector<std::string_view> UnitSymbols(Quantity quantity) {
+  std::vector<std::string_view> symbols;
+  for (const Unit& unit : kUnits) {
+    if (unit.quantity == quantity) symbols.push_back(unit.symbol);
+  }
+  return symbols;
 }
 
 double ParseQuantity(std::string_view text, Quantity quantity) {
@@ -183,8 +200,10 @@ double ParseQuantity(std::string_view text, Quantity quantity) {
 std::vector<std::string> SplitQuantityList(std::string_view text) {
   std::vector<std::string> items;
   std::string word;
-  // Non-finite spellings count as numbers, so that ParseQuantity rejects them as such.
+  // Non-finite spellings count as numbers, so that ParseQuantity rejects them as such. A
+  // word starting "1/" is a unit (1/s, 1/s^2), not the number 1.
   const auto starts_number = [](const std::string& w) {
+    if (w.rfind("1/", 0) == 0) return false;
     const char c = w.front();
     std::string lower;
     for (char ch : w) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));

@@ -8,16 +8,31 @@
 
 namespace finemotion::io {
 
-enum class Quantity { kLength, kAngle, kMass, kForce, kMoment, kTime, kDimensionless };
+enum class Quantity {
+  kLength,
+  kAngle,
+  kMass,
+  kForce,
+  kMoment,
+  kTime,
+  kFrequency,         // rates and the gains that multiply a velocity (1/s)
+  kFrequencySquared,  // the gains that multiply a position or angle error (1/s²)
+  kDimensionless,
+};
 
 // "length", "angle", ... for messages.
 std::string_view ToString(Quantity quantity);
-// The SI unit symbol: "m", "rad", "kg", "N", "N m", "s", "" (dimensionless).
+// The SI unit symbol: "m", "rad", "kg", "N", "N m", "s", "1/s", "1/s^2", "" (dimensionless).
 std::string_view SiUnit(Quantity quantity);
+// Every unit symbol ParseQuantity accepts for `quantity`, in the order of the unit table
+// (empty for kDimensionless), e.g. for a schema or a help text that must not drift from it.
+// "N m" is written with one blank; ParseQuantity takes any run of blanks there.
+std::vector<std::string_view> UnitSymbols(Quantity quantity);
 
 // Parses `text` as a number with an optional unit of the given quantity and returns it in SI.
 // Accepted units: length m, cm, mm, um, µm; angle rad, mrad, deg, °; mass kg, g; force N;
-// moment "N m", N·m, N*m, Nm; time s, ms. A number with no unit is SI.
+// moment "N m", N·m, N*m, Nm; time s, ms; frequency Hz, kHz, 1/s; squared frequency 1/s^2,
+// 1/s². A number with no unit is SI.
 // Throws std::invalid_argument with a message naming the problem (malformed number, unknown
 // unit, unit of the wrong quantity, non-finite value), without file context: the caller adds
 // that.
@@ -26,8 +41,8 @@ double ParseQuantity(std::string_view text, Quantity quantity);
 // Splits a list of quantities as a user types it on a command line — "0.1 mm -5 mm 1 deg",
 // "1e-4, -5e-3, 0.017", "0.1mm,-5mm,1deg" — into one text per value, each ready for
 // ParseQuantity: items are separated by commas or white space, and a word that does not
-// start like a number is the unit of the number before it. Throws std::invalid_argument for
-// a unit with no number before it.
+// start like a number (or that starts "1/", as 1/s does) is the unit of the number before it.
+// Throws std::invalid_argument for a unit with no number before it.
 std::vector<std::string> SplitQuantityList(std::string_view text);
 
 }  // namespace finemotion::io

@@ -229,6 +229,124 @@ TEST(ParseTaskTest, AcceptsABox) {
 }
 
 // ---------------------------------------------------------------------------------------
+// The sections on how the task is run: robot, controller, limits, success
+
+TEST(ParseTaskTest, RunSectionsTakeTheirDefaultsWhenAbsent) {
+  const Task planar = ParseTask(kPlanar, "p.yaml");
+  EXPECT_EQ(planar.robot.model, "free");
+  EXPECT_FALSE(planar.robot.IsUrdf());
+  EXPECT_EQ(planar.controller.rate, 1000.0);
+  EXPECT_EQ(planar.controller.gains, ControllerGains{});
+  EXPECT_EQ(planar.controller.gains.kp_position, 400.0);  // the documented defaults
+  EXPECT_EQ(planar.controller.gains.kvf_moment, 20.0);
+  EXPECT_EQ(planar.limits.force, 20.0);
+  EXPECT_EQ(planar.limits.moment, 1.0);
+  EXPECT_EQ(planar.limits.time, 10.0);
+  ExpectSi(planar.success.depth, 0.020);  // 2/3 of hole.depth 30 mm
+  EXPECT_EQ(planar.success.tilt, 0.01);
+  EXPECT_EQ(planar.success.sliding, 0.0);  // a stacking criterion: not used
+  EXPECT_EQ(planar.success.flush_tilt, 0.0);
+
+  const Task stacking = ParseTask(kStacking, "s.yaml");
+  EXPECT_EQ(stacking.robot.model, "free");
+  EXPECT_EQ(stacking.limits, TaskLimits{});
+  EXPECT_EQ(stacking.success.depth, 0.0);  // peg_in_hole criteria: not used
+  EXPECT_EQ(stacking.success.tilt, 0.0);
+  EXPECT_EQ(stacking.success.sliding, 0.001);
+  EXPECT_EQ(stacking.success.flush_tilt, 0.0035);
+
+  // Empty sections are sections with every key at its default.
+  const Task empty =
+      ParseTask(std::string(kPlanar) + "controller: {}\nlimits: {}\nsuccess: {}\n", "e.yaml");
+  EXPECT_EQ(empty.controller, TaskController{});
+  EXPECT_EQ(empty.limits, TaskLimits{});
+  EXPECT_EQ(empty.success, planar.success);
+}
+
+TEST(ParseTaskTest, ReadsEveryRunSectionKeyInItsUnit) {
+  const std::string yaml = std::string(kPlanar) +
+                           "robot: planar3r\n"
+                           "controller:\n"
+                           "  rate: 2 kHz\n"
+                           "  kp_position: 900 1/s^2\n"
+                           "  kv_position: 60 1/s\n"
+                           "  kp_orientation: 100 1/s\u00B2\n"
+                           "  kv_orientation: 20 Hz\n"
+                           "  force_kp: 0.5\n"
+                           "  force_ki: 5 1/s\n"
+                           "  moment_kp: 0.25\n"
+                           "  moment_ki: 2.5\n"
+                           "  kvf_force: 30 Hz\n"
+                           "  kvf_moment: 0.01 kHz\n"
+                           "limits: {force: 15 N, moment: 0.5 N m, time: 8000 ms}\n"
+                           "success: {depth: 25 mm, tilt: 1 deg}\n";
+  const Task task = ParseTask(yaml, "all.yaml");
+  EXPECT_EQ(task.robot, (TaskRobot{"planar3r", ""}));
+  EXPECT_EQ(task.controller.rate, 2000.0);
+  const ControllerGains& g = task.controller.gains;
+  EXPECT_EQ(g.kp_position, 900.0);
+  EXPECT_EQ(g.kv_position, 60.0);
+  EXPECT_EQ(g.kp_orientation, 100.0);
+  EXPECT_EQ(g.kv_orientation, 20.0);
+  EXPECT_EQ(g.force_kp, 0.5);
+  EXPECT_EQ(g.force_ki, 5.0);
+  EXPECT_EQ(g.moment_kp, 0.25);
+  EXPECT_EQ(g.moment_ki, 2.5);
+  EXPECT_EQ(g.kvf_force, 30.0);
+  ExpectSi(g.kvf_moment, 10.0);
+  EXPECT_EQ(task.limits.force, 15.0);
+  EXPECT_EQ(task.limits.moment, 0.5);
+  ExpectSi(task.limits.time, 8.0);
+  ExpectSi(task.success.depth, 0.025);
+  ExpectSi(task.success.tilt, kDegree);
+
+  const Task stacking = ParseTask(
+      std::string(kStacking) + "success: {sliding: 0.5 mm, flush_tilt: 0.1 deg}\n", "st.yaml");
+  ExpectSi(stacking.success.sliding, 5e-4);
+  ExpectSi(stacking.success.flush_tilt, 0.1 * kDegree);
+  EXPECT_EQ(stacking.success.depth, 0.0);
+}
+
+TEST(ParseTaskTest, OmittedGainsKeepTheirDefaults) {
+  const Task task =
+      ParseTask(std::string(kPlanar) + "controller: {kp_position: 100, force_ki: 0}\n", "g.yaml");
+  ControllerGains expected;
+  expected.kp_position = 100;
+  expected.force_ki = 0;  // 0 is allowed: a gain switched off
+  EXPECT_EQ(task.controller.gains, expected);
+  EXPECT_EQ(task.controller.rate, 1000.0);
+}
+
+TEST(ParseTaskTest, RunSectionBoundsAreInclusiveWhereTheRulesSaySo) {
+  // rate <= 100 kHz and depth <= hole.depth: the bounds themselves are accepted.
+  EXPECT_EQ(
+      ParseTask(std::string(kPlanar) + "controller: {rate: 100 kHz}\n", "r.yaml").controller.rate,
+      100e3);
+  ExpectSi(ParseTask(std::string(kPlanar) + "success: {depth: 30 mm}\n", "d.yaml").success.depth,
+           0.030);
+}
+
+TEST(ParseTaskTest, TakesTheBuiltInRobotsOfItsDimension) {
+  for (std::string_view name : {"free", "planar3r"}) {
+    SCOPED_TRACE(std::string(name));
+    EXPECT_EQ(ParseTask(std::string(kPlanar) + "robot: " + std::string(name) + "\n", "r.yaml")
+                  .robot.model,
+              name);
+  }
+  for (std::string_view name : {"free", "puma560", "arm7"}) {
+    SCOPED_TRACE(std::string(name));
+    EXPECT_EQ(ParseTask(Spatial() + "robot: " + std::string(name) + "\n", "r.yaml").robot.model,
+              name);
+  }
+  // The loader's lists are the ones TaskRobotNames publishes (the schema uses them too).
+  using V = std::vector<std::string_view>;
+  const auto planar = TaskRobotNames(2);
+  const auto spatial = TaskRobotNames(3);
+  EXPECT_EQ(V(planar.begin(), planar.end()), (V{"free", "planar3r"}));
+  EXPECT_EQ(V(spatial.begin(), spatial.end()), (V{"free", "puma560", "arm7"}));
+}
+
+// ---------------------------------------------------------------------------------------
 // The bad-input matrix: one edit of a valid task, the field and line it must be reported at.
 
 struct BadInput {
@@ -264,7 +382,7 @@ std::vector<BadInput> BadInputs() {
        "unknown key; did you mean 'dimension'?"},
       {"RootUnknown", planar + "colour: red\n", "colour", 18,
        "unknown key; expected one of finemotion, task, dimension, peg, hole, base, contact, "
-       "uncertainty"},
+       "uncertainty, robot, controller, limits, success"},
       {"PegTypo", planar_with("radius: 10 mm", "raduis: 10 mm"), "peg.raduis", 6,
        "unknown key; did you mean 'radius'?"},
       {"PegCase", planar_with("radius: 10 mm", "Radius: 10 mm"), "peg.Radius", 6,
@@ -500,6 +618,125 @@ std::vector<BadInput> BadInputs() {
        Edit(planar_with("finemotion: 1", "finemotion: 2"), "dimension: 2", "robot_arm: 2"),
        "finemotion", 1, "2 is not a supported task format version"},
 
+      // robot: a built-in of the task's dimension, or a URDF file in 3D.
+      {"RobotUnknown", spatial + "robot: ur5\n", "robot", 18,
+       "'ur5' is not free, puma560, arm7 or a URDF file (*.urdf)"},
+      {"RobotTypo", spatial + "robot: puma56\n", "robot", 18, "did you mean 'puma560'?"},
+      {"RobotCase", planar + "robot: Planar3R\n", "robot", 18,
+       "'Planar3R' is not free or planar3r; did you mean 'planar3r'?"},
+      {"RobotSpatialInPlanar", planar + "robot: arm7\n", "robot", 18,
+       "'arm7' is a robot for dimension-3 tasks, but dimension is 2; use free or planar3r"},
+      {"RobotPlanarInSpatial", spatial + "robot: planar3r\n", "robot", 18,
+       "'planar3r' is a robot for dimension-2 tasks, but dimension is 3; use free, puma560, "
+       "arm7 or a URDF file (*.urdf)"},
+      {"RobotFree2d", planar + "robot: free2d\n", "robot", 18,
+       "'free2d' is spelt free in a task file"},
+      {"RobotUrdfInPlanar", planar + "robot: arm.urdf\n", "robot", 18,
+       "'arm.urdf' is a URDF robot, but a dimension-2 task takes free or planar3r"},
+      {"RobotUrdfMissing", spatial + "robot: robots/none.urdf\n", "robot", 18,
+       "'robots/none.urdf': file not found (looked for tasks/robots/none.urdf, relative to the "
+       "task file's directory)"},
+      {"RobotUrdfSuffixAlone", spatial + "robot: .urdf\n", "robot", 18, "'.urdf' is not free"},
+      {"RobotIsMap", spatial + "robot: {model: arm7}\n", "robot", 18,
+       "expects free, puma560, arm7 or a URDF file (*.urdf), got a map"},
+      {"RobotNoValue", planar + "robot:\n", "robot", 18, "expects free or planar3r, got no value"},
+
+      // controller: rate in (0, 100 kHz], gains >= 0, each in its unit.
+      {"ControllerTypo", planar + "controller: {rtae: 1 kHz}\n", "controller.rtae", 18,
+       "unknown key; did you mean 'rate'?"},
+      {"ControllerGainTypo", planar + "controller:\n  kp_positon: 400\n", "controller.kp_positon",
+       19, "did you mean 'kp_position'?"},
+      {"ControllerIsScalar", planar + "controller: fast\n", "controller", 18,
+       "expects a map with keys rate, kp_position, kv_position, kp_orientation, "
+       "kv_orientation, force_kp, force_ki, moment_kp, moment_ki, kvf_force, kvf_moment, got "
+       "'fast'"},
+      {"RateZero", planar + "controller: {rate: 0 Hz}\n", "controller.rate", 18,
+       "0 Hz must be positive"},
+      {"RateNegative", planar + "controller: {rate: -1 kHz}\n", "controller.rate", 18,
+       "-1 kHz must be positive"},
+      {"RateTooHigh", planar + "controller: {rate: 200 kHz}\n", "controller.rate", 18,
+       "200 kHz exceeds 100 kHz"},
+      {"RateJustTooHigh", planar + "controller: {rate: 100001}\n", "controller.rate", 18,
+       "100001 exceeds 100 kHz"},
+      {"RateIsATime", planar + "controller: {rate: 1 ms}\n", "controller.rate", 18,
+       "'1 ms': expects a frequency (Hz, kHz, 1/s), got unit 'ms' (a time)"},
+      {"RateIsAMap", planar + "controller: {rate: {hz: 1}}\n", "controller.rate", 18,
+       "expects a frequency, got a map"},
+      {"GainNegative", planar + "controller: {kv_position: -40 1/s}\n", "controller.kv_position",
+       18, "-40 1/s must not be negative"},
+      {"GainNegativeDimensionless", planar + "controller: {moment_kp: -0.1}\n",
+       "controller.moment_kp", 18, "-0.1 must not be negative"},
+      {"KpIsAFrequency", planar + "controller: {kp_orientation: 400 1/s}\n",
+       "controller.kp_orientation", 18,
+       "'400 1/s': expects a squared frequency (1/s^2, 1/s\u00B2), got unit '1/s' (a "
+       "frequency)"},
+      {"KvIsASquaredFrequency", planar + "controller: {kv_orientation: 40 1/s^2}\n",
+       "controller.kv_orientation", 18,
+       "'40 1/s^2': expects a frequency (Hz, kHz, 1/s), got unit '1/s^2'"},
+      {"ForceKpHasAUnit", planar + "controller: {force_kp: 0.5 Hz}\n", "controller.force_kp", 18,
+       "'0.5 Hz': expects a plain number (no unit), got unit 'Hz' (a frequency)"},
+      {"GainNotFinite", planar + "controller: {force_ki: .inf}\n", "controller.force_ki", 18,
+       "'.inf': not a finite number"},
+      {"GainNotANumber", planar + "controller: {kvf_moment: high}\n", "controller.kvf_moment", 18,
+       "'high': not a number; expects a frequency"},
+
+      // limits: each > 0.
+      {"LimitsTypo", planar + "limits: {forse: 20 N}\n", "limits.forse", 18,
+       "unknown key; did you mean 'force'?"},
+      {"LimitsIsScalar", planar + "limits: 20 N\n", "limits", 18,
+       "expects a map with keys force, moment, time, got '20 N'"},
+      {"LimitForceZero", planar + "limits: {force: 0 N}\n", "limits.force", 18,
+       "0 N must be positive"},
+      {"LimitMomentNegative", planar + "limits: {moment: -1 N m}\n", "limits.moment", 18,
+       "-1 N m must be positive"},
+      {"LimitTimeZero", planar + "limits: {time: 0 ms}\n", "limits.time", 18,
+       "0 ms must be positive"},
+      {"LimitForceIsAMass", planar + "limits: {force: 2 kg}\n", "limits.force", 18,
+       "'2 kg': expects a force (N), got unit 'kg' (a mass)"},
+      {"LimitMomentIsAForce", planar + "limits: {moment: 1 N}\n", "limits.moment", 18,
+       "'1 N': expects a moment (N m, N\u00B7m, Nm, N*m), got unit 'N' (a force)"},
+      {"LimitTimeIsAFrequency", planar + "limits: {time: 10 Hz}\n", "limits.time", 18,
+       "'10 Hz': expects a time (s, ms), got unit 'Hz' (a frequency)"},
+
+      // success: the criteria of the task's kind, each in its range.
+      {"SuccessRootTypo", planar + "sucess: {depth: 20 mm}\n", "sucess", 18,
+       "unknown key; did you mean 'success'?"},
+      {"SuccessTypo", planar + "success: {dpeth: 20 mm}\n", "success.dpeth", 18,
+       "did you mean 'depth'?"},
+      {"SuccessIsSequence", planar + "success: [20 mm]\n", "success", 18,
+       "expects a map with keys depth, tilt, sliding, flush_tilt, got a sequence"},
+      {"SuccessDepthTooDeep", planar + "success: {depth: 40 mm}\n", "success.depth", 18,
+       "40 mm exceeds hole.depth (30 mm); the peg cannot go deeper than the hole"},
+      {"SuccessDepthZero", planar + "success: {depth: 0}\n", "success.depth", 18,
+       "0 must be positive"},
+      {"SuccessDepthIsAnAngle", planar + "success: {depth: 1 deg}\n", "success.depth", 18,
+       "'1 deg': expects a length"},
+      {"SuccessTiltZero", planar + "success: {tilt: 0 deg}\n", "success.tilt", 18,
+       "0 deg must lie strictly between 0 and 90 deg"},
+      {"SuccessTiltRightAngle", planar + "success: {tilt: 90 deg}\n", "success.tilt", 18,
+       "90 deg must lie strictly between 0 and 90 deg"},
+      {"SuccessTiltIsALength", planar + "success: {tilt: 1 mm}\n", "success.tilt", 18,
+       "'1 mm': expects an angle (rad, mrad, deg, \u00B0), got unit 'mm' (a length)"},
+      {"SuccessSlidingInPegInHole", planar + "success: {sliding: 1 mm}\n", "success.sliding", 18,
+       "1 mm: only a stacking task takes sliding; a peg_in_hole task takes depth and tilt"},
+      {"SuccessFlushTiltInPegInHole", planar + "success:\n  depth: 20 mm\n  flush_tilt: 0.2 deg\n",
+       "success.flush_tilt", 20,
+       "0.2 deg: only a stacking task takes flush_tilt; a peg_in_hole task takes depth and tilt"},
+      {"SuccessDepthInStacking", stacking + "success: {depth: 1 mm}\n", "success.depth", 15,
+       "1 mm: only a peg_in_hole task takes depth; a stacking task takes sliding and flush_tilt"},
+      {"SuccessTiltInStacking", stacking + "success: {tilt: 1 deg}\n", "success.tilt", 15,
+       "1 deg: only a peg_in_hole task takes tilt; a stacking task takes sliding and flush_tilt"},
+      {"SuccessSlidingZero", stacking + "success: {sliding: 0 mm}\n", "success.sliding", 15,
+       "0 mm must be positive"},
+      {"SuccessSlidingIsAForce", stacking + "success: {sliding: 1 N}\n", "success.sliding", 15,
+       "'1 N': expects a length"},
+      {"SuccessFlushTiltZero", stacking + "success: {flush_tilt: 0}\n", "success.flush_tilt", 15,
+       "0 must lie strictly between 0 and 90 deg"},
+      {"SuccessFlushTiltRightAngle", stacking + "success: {flush_tilt: 1.5707963267948966}\n",
+       "success.flush_tilt", 15, "1.5707963267948966 must lie strictly between 0 and 90 deg"},
+      {"DuplicateLimit", planar + "limits:\n  time: 5 s\n  time: 6 s\n", "limits.time", 20,
+       "duplicate key (first given on line 19)"},
+
       // Documents that are no task at all.
       {"YamlSyntaxError", planar_with("  radius: 10 mm\n", "   radius: 10 mm\n"), "", 6,
        "invalid YAML: "},
@@ -647,6 +884,40 @@ TEST_F(LoadTaskTest, UnreadableFile) {
   std::filesystem::permissions(path, std::filesystem::perms::none);
   EXPECT_THAT(LoadRejection(path).what(),
               StartsWith(path.string() + ": cannot be opened: Permission denied"));
+}
+
+TEST_F(LoadTaskTest, UrdfRobotIsResolvedAgainstTheTaskFilesDirectory) {
+  std::filesystem::create_directories(folder_ / "tasks" / "robots");
+  Write("tasks/robots/arm.urdf", "<robot name='arm'/>\n");
+  const std::string spatial = Spatial();
+  const std::filesystem::path task = Write("tasks/t.yaml", spatial + "robot: robots/arm.urdf\n");
+  const Task loaded = LoadTask(task);
+  EXPECT_EQ(loaded.robot.model, "urdf");
+  EXPECT_TRUE(loaded.robot.IsUrdf());
+  EXPECT_EQ(loaded.robot.urdf_path, (folder_ / "tasks" / "robots" / "arm.urdf").string());
+  EXPECT_TRUE(std::filesystem::exists(loaded.robot.urdf_path));
+
+  // "..", and an absolute path, which is taken as it is.
+  Write("up.urdf", "<robot name='up'/>\n");
+  EXPECT_EQ(LoadTask(Write("tasks/up.yaml", spatial + "robot: ../up.urdf\n")).robot.urdf_path,
+            (folder_ / "up.urdf").string());
+  const std::string absolute = (folder_ / "up.urdf").string();
+  EXPECT_EQ(
+      LoadTask(Write("tasks/abs.yaml", spatial + "robot: " + absolute + "\n")).robot.urdf_path,
+      absolute);
+}
+
+TEST_F(LoadTaskTest, UrdfRobotMustBeAFile) {
+  const std::string spatial = Spatial();
+  const std::filesystem::path missing = Write("missing.yaml", spatial + "robot: arm.urdf\n");
+  EXPECT_EQ(LoadRejection(missing).what(),
+            missing.string() + ":18: robot: 'arm.urdf': file not found (looked for " +
+                (folder_ / "arm.urdf").string() + ", relative to the task file's directory)");
+
+  std::filesystem::create_directories(folder_ / "dir.urdf");
+  const std::filesystem::path directory = Write("dir.yaml", spatial + "robot: dir.urdf\n");
+  EXPECT_EQ(LoadRejection(directory).what(),
+            directory.string() + ":18: robot: 'dir.urdf' is a directory, not a URDF file");
 }
 
 #ifdef __linux__

@@ -52,6 +52,12 @@ constexpr Conversion kConversions[] = {
     {"0.5 N*m", Quantity::kMoment, 0.5},
     {"2 s", Quantity::kTime, 2.0},
     {"5 ms", Quantity::kTime, 0.005},
+    {"500 Hz", Quantity::kFrequency, 500.0},
+    {"2 kHz", Quantity::kFrequency, 2000.0},
+    {"40 1/s", Quantity::kFrequency, 40.0},
+    {"40 1/s^2", Quantity::kFrequencySquared, 40.0},
+    {"40 1/s\u00B2", Quantity::kFrequencySquared, 40.0},  // SUPERSCRIPT TWO
+    {"1e3kHz", Quantity::kFrequency, 1e6},
     {"0.3", Quantity::kDimensionless, 0.3},
 };
 // clang-format on
@@ -139,6 +145,15 @@ TEST(ParseQuantityTest, RejectsUnitsOfAnotherQuantity) {
   EXPECT_THAT(RejectionOf("1 kg", Quantity::kForce), HasSubstr("got unit 'kg' (a mass)"));
   EXPECT_THAT(RejectionOf("1 N", Quantity::kMoment), HasSubstr("got unit 'N' (a force)"));
   EXPECT_THAT(RejectionOf("1 m", Quantity::kTime), HasSubstr("got unit 'm' (a length)"));
+  EXPECT_EQ(RejectionOf("1 s", Quantity::kFrequency),
+            "expects a frequency (Hz, kHz, 1/s), got unit 's' (a time)");
+  EXPECT_EQ(RejectionOf("400 1/s", Quantity::kFrequencySquared),
+            "expects a squared frequency (1/s^2, 1/s\u00B2), got unit '1/s' (a frequency)");
+  EXPECT_THAT(RejectionOf("40 1/s^2", Quantity::kFrequency),
+              HasSubstr("got unit '1/s^2' (a squared frequency)"));
+  // Units are case-sensitive: "khz" and "HZ" are no frequencies.
+  EXPECT_THAT(RejectionOf("1 khz", Quantity::kFrequency), HasSubstr("unknown unit 'khz'"));
+  EXPECT_THAT(RejectionOf("1 HZ", Quantity::kFrequency), HasSubstr("unknown unit 'HZ'"));
   EXPECT_EQ(RejectionOf("0.3 mm", Quantity::kDimensionless),
             "expects a plain number (no unit), got unit 'mm' (a length)");
 }
@@ -168,6 +183,8 @@ TEST(QuantityTest, NamesAndSiUnits) {
   EXPECT_EQ(ToString(Quantity::kForce), "force");
   EXPECT_EQ(ToString(Quantity::kMoment), "moment");
   EXPECT_EQ(ToString(Quantity::kTime), "time");
+  EXPECT_EQ(ToString(Quantity::kFrequency), "frequency");
+  EXPECT_EQ(ToString(Quantity::kFrequencySquared), "squared frequency");
   EXPECT_EQ(ToString(Quantity::kDimensionless), "dimensionless number");
   EXPECT_EQ(SiUnit(Quantity::kLength), "m");
   EXPECT_EQ(SiUnit(Quantity::kAngle), "rad");
@@ -175,14 +192,34 @@ TEST(QuantityTest, NamesAndSiUnits) {
   EXPECT_EQ(SiUnit(Quantity::kForce), "N");
   EXPECT_EQ(SiUnit(Quantity::kMoment), "N m");
   EXPECT_EQ(SiUnit(Quantity::kTime), "s");
+  EXPECT_EQ(SiUnit(Quantity::kFrequency), "1/s");
+  EXPECT_EQ(SiUnit(Quantity::kFrequencySquared), "1/s^2");
   EXPECT_EQ(SiUnit(Quantity::kDimensionless), "");
 }
 
 TEST(QuantityTest, SiUnitParsesAsOne) {
-  for (Quantity q : {Quantity::kLength, Quantity::kAngle, Quantity::kMass, Quantity::kForce,
-                     Quantity::kMoment, Quantity::kTime}) {
+  for (Quantity q :
+       {Quantity::kLength, Quantity::kAngle, Quantity::kMass, Quantity::kForce, Quantity::kMoment,
+        Quantity::kTime, Quantity::kFrequency, Quantity::kFrequencySquared}) {
     SCOPED_TRACE(std::string(ToString(q)));
     EXPECT_EQ(ParseQuantity("1 " + std::string(SiUnit(q)), q), 1.0);
+  }
+}
+
+TEST(QuantityTest, UnitSymbolsAreTheUnitsParseQuantityTakes) {
+  using V = std::vector<std::string_view>;
+  EXPECT_EQ(UnitSymbols(Quantity::kFrequency), (V{"Hz", "kHz", "1/s"}));
+  EXPECT_EQ(UnitSymbols(Quantity::kFrequencySquared), (V{"1/s^2", "1/s\u00B2"}));
+  EXPECT_TRUE(UnitSymbols(Quantity::kDimensionless).empty());
+  for (Quantity q :
+       {Quantity::kLength, Quantity::kAngle, Quantity::kMass, Quantity::kForce, Quantity::kMoment,
+        Quantity::kTime, Quantity::kFrequency, Quantity::kFrequencySquared}) {
+    SCOPED_TRACE(std::string(ToString(q)));
+    ASSERT_FALSE(UnitSymbols(q).empty());
+    for (std::string_view symbol : UnitSymbols(q)) {
+      SCOPED_TRACE(std::string(symbol));
+      EXPECT_GT(ParseQuantity("1 " + std::string(symbol), q), 0.0);
+    }
   }
 }
 
@@ -196,6 +233,8 @@ TEST(SplitQuantityListTest, UnitsAttachToTheirNumbers) {
   EXPECT_THROW(SplitQuantityList("mm 5"), std::invalid_argument);
   // Non-finite values are numbers here, for ParseQuantity to reject as such.
   EXPECT_EQ(SplitQuantityList("nan 0 Inf"), (V{"nan", "0", "Inf"}));
+  // 1/s starts with a digit but is a unit.
+  EXPECT_EQ(SplitQuantityList("40 1/s, 400 1/s^2 1"), (V{"40 1/s", "400 1/s^2", "1"}));
   // The items parse as the quantities they are.
   const V items = SplitQuantityList("20 um, 0.5 deg");
   EXPECT_DOUBLE_EQ(ParseQuantity(items[0], Quantity::kLength), 20e-6);
