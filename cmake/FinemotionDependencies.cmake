@@ -28,6 +28,9 @@ endif()
 if(FINEMOTION_BUILD_TESTS)
   find_package(GTest 1.12 REQUIRED CONFIG)
   find_package(tinyxml2 REQUIRED CONFIG)
+  # An independent JSON Schema validator for our schemas (tests/io/validate_json_schema.py):
+  # python3 with python3-jsonschema and python3-yaml.
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter)
 endif()
 if(FINEMOTION_BUILD_BENCH)
   find_package(benchmark 1.7 REQUIRED CONFIG)

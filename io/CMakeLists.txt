@@ -8,6 +8,7 @@ finemotion_add_library(io
     svg_writer.cc
     task.cc
     task_loader.cc
+    task_schema.cc
     units.cc
     detail/json.cc
     detail/yaml_reader.cc

@@ -30,3 +30,10 @@ contact:
 uncertainty:
   position: 0.1 mm     # length of the lateral offset (dx, dy) of the peg axis
   orientation: 0.5 deg # angle between the peg axis and the hole axis, any direction
+
+# How the task is run: robot, controller, limits, success. All four are optional; written
+# out here with their default values (docs/task-file.md says why these).
+# robot: free          # or puma560, arm7, or a URDF file relative to this one: arms/ur5.urdf
+# controller: {rate: 1 kHz, kp_orientation: 400 1/s^2, kv_orientation: 40 1/s, moment_ki: 10 1/s}
+# limits: {force: 20 N, moment: 1 N m, time: 10 s}
+# success: {depth: 20 mm, tilt: 0.01 rad}  # depth defaults to 2/3 of hole.depth

@@ -33,3 +33,10 @@ contact:
 uncertainty:
   position: 0.1 mm     # |dx| of the peg axis relative to the slot centre line
   orientation: 0.5 deg # tilt of the peg axis relative to the slot axis
+
+# How the task is run: robot, controller, limits, success. All four are optional; written
+# out here with their default values (docs/task-file.md says why these).
+# robot: free          # or planar3r; a spatial task takes free, puma560, arm7 or a .urdf
+# controller: {rate: 1000 Hz, kp_position: 400 1/s^2, kv_position: 40 1/s, force_ki: 10 1/s}
+# limits: {force: 20 N, moment: 1 N m, time: 10 s}
+# success: {depth: 20 mm, tilt: 0.01 rad}  # depth defaults to 2/3 of hole.depth

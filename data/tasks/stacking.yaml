@@ -31,3 +31,10 @@ contact:
 uncertainty:
   position: 1 mm
   orientation: 1 deg   # tilt of the peg's bottom face relative to the plate's top face
+
+# How the task is run: robot, controller, limits, success. All four are optional; written
+# out here with their default values (docs/task-file.md says why these).
+# robot: free          # or puma560, arm7, or a URDF file relative to this one
+# controller: {rate: 1000 Hz, kvf_force: 20 1/s, kvf_moment: 20 1/s}
+# limits: {force: 20 N, moment: 1 N m, time: 10 s}
+# success: {sliding: 1 mm, flush_tilt: 0.0035 rad}  # a stacking task's criteria

@@ -6,11 +6,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <string>
 
 #include "control/robot_dynamics.h"
 #include "io/input_error.h"
+#include "io/task.h"
 #include "tests/support/scratch_dir.h"
 
 namespace finemotion::control {
@@ -198,6 +201,20 @@ TEST(BuiltIns, AllLoad) {
   EXPECT_EQ(LoadRobot("arm7").nv, 7);
   EXPECT_EQ(LoadRobot("planar3r").nv, 3);
   EXPECT_THROW(LoadRobot("puma600"), io::InputError);
+}
+
+TEST(BuiltIns, TaskFileRobotsAreBuiltIns) {
+  // io cannot include control/, so io::TaskRobotNames keeps its own list; every name in it
+  // must load here, "free" standing for free2d in a planar task.
+  for (int dimension : {2, 3}) {
+    for (std::string_view name : io::TaskRobotNames(dimension)) {
+      SCOPED_TRACE(std::string(name) + " in " + std::to_string(dimension) + "D");
+      const std::string_view built_in = dimension == 2 && name == "free" ? "free2d" : name;
+      EXPECT_NE(std::find(BuiltInRobotNames().begin(), BuiltInRobotNames().end(), built_in),
+                BuiltInRobotNames().end());
+      EXPECT_GT(LoadRobot(built_in).nv, 0);
+    }
+  }
 }
 
 TEST(BuiltIns, BuiltInsAreTheDataFiles) {

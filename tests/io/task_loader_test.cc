@@ -1019,6 +1019,40 @@ TEST(ExampleTasksTest, Stacking) {
   ExpectSi(task.uncertainty.orientation, 1 * kDegree);
 }
 
+// The examples show the run sections commented out, with the default values: uncommented,
+// they must read as the defaults do.
+TEST(ExampleTasksTest, CommentedRunSectionsAreTheDefaults) {
+  for (std::string_view name :
+       {"planar_peg_in_hole.yaml", "cylinder_peg_in_hole.yaml", "stacking.yaml"}) {
+    SCOPED_TRACE(std::string(name));
+    const std::filesystem::path path =
+        std::filesystem::path(FINEMOTION_SOURCE_DIR) / "data" / "tasks" / name;
+    std::ifstream stream(path);
+    std::string uncommented;
+    int sections = 0;
+    for (std::string line; std::getline(stream, line);) {
+      for (std::string_view section : {"robot:", "controller:", "limits:", "success:"}) {
+        if (line.rfind("# " + std::string(section), 0) == 0) {
+          line.erase(0, 2);
+          ++sections;
+        }
+      }
+      uncommented += line + "\n";
+    }
+    EXPECT_EQ(sections, 4);
+    const Task as_shipped = LoadTask(path);
+    const Task written_out = ParseTask(uncommented, path.string());
+    EXPECT_EQ(written_out.robot, as_shipped.robot);
+    EXPECT_EQ(written_out.controller, as_shipped.controller);
+    EXPECT_EQ(written_out.limits, as_shipped.limits);
+    EXPECT_EQ(written_out.success.tilt, as_shipped.success.tilt);
+    EXPECT_EQ(written_out.success.sliding, as_shipped.success.sliding);
+    EXPECT_EQ(written_out.success.flush_tilt, as_shipped.success.flush_tilt);
+    // "20 mm" and 2/3 of "30 mm" may differ in the last bit.
+    ExpectSi(written_out.success.depth, as_shipped.success.depth);
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // Small pieces
 
