@@ -10,6 +10,7 @@
 
 #include "cli/contact_command.h"
 #include "cli/exit_codes.h"
+#include "cli/plan_command.h"
 #include "cli/robot_command.h"
 #include "cli/simulate_command.h"
 #include "cli/zones_command.h"
@@ -249,6 +250,47 @@ CLI::App* AddSimulate(CLI::App& app, cli::SimulateOptions& options) {
   return simulate;
 }
 
+constexpr const char* kPlanFooter = R"(
+What it does: reads the task, picks a strategy (auto: the least demanding one the entry
+analysis allows whose certificate holds, falling back to a search unless --no-search), and
+prints a report: the strategy, a summary, the phases (reference point O, selections sigma_f
+and sigma_tau over x y z with 1 = position control, set-points, the guards that end each
+phase) and the certificate (what is guaranteed, the worst case, the nominal choice's figure
+for comparison, how it was checked). docs/planning.md explains each strategy.
+
+Examples:
+  finemotion plan data/tasks/planar_peg_in_hole.yaml -o plan.json
+  finemotion simulate data/tasks/planar_peg_in_hole.yaml --plan plan.json
+  finemotion plan data/tasks/planar_two_point.yaml --strategy two_point --json
+  finemotion plan data/tasks/cylinder_peg_in_hole.yaml --strategy passive_compliance -o rcc.json
+
+Output files are written atomically: on any error no file is created or changed.
+Exit codes: 0 planned; 1 infeasible (the reason is printed); 2 bad input or usage (one line
+says why, e.g. a strategy that does not apply to the task); 3 internal error.)";
+
+CLI::App* AddPlan(CLI::App& app, cli::PlanOptions& options) {
+  CLI::App* plan = app.add_subcommand(
+      "plan",
+      "Plan a force strategy for a task: the phases, reference points, frames, selections, "
+      "set-points and stop conditions, robust to the task's uncertainty, with the certificate "
+      "that says how robust. Writes the plan (finemotion.plan/1) with -o.");
+  plan->add_option("TASK", options.task_path, "task file (YAML, finemotion: 1)")
+      ->required()
+      ->type_name("TASK.yaml");
+  plan->add_option("-o,--output", options.output_path, "write the plan file (JSON) to FILE")
+      ->type_name("FILE");
+  plan->add_option("--strategy", options.strategy, "strategy:\n" + cli::StrategyHelp())
+      ->capture_default_str()
+      ->type_name("NAME");
+  plan->add_flag("--no-search", options.no_search,
+                 "auto never falls back to a search strategy (infeasible instead)");
+  plan->add_flag("--json", options.json, "print one JSON object (finemotion.plan_report/1)");
+  plan->add_option("--report", options.report_path, "write the report to FILE instead of stdout")
+      ->type_name("FILE");
+  plan->footer(kPlanFooter);
+  return plan;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -266,6 +308,8 @@ int main(int argc, char** argv) {
   const CLI::App* contact = AddContact(app, contact_options);
   cli::RobotOptions robot_options;
   const CLI::App* robot = AddRobot(app, robot_options);
+  cli::PlanOptions plan_options;
+  const CLI::App* plan = AddPlan(app, plan_options);
   cli::SimulateOptions simulate_options;
   const CLI::App* simulate = AddSimulate(app, simulate_options);
 
@@ -274,6 +318,7 @@ int main(int argc, char** argv) {
     if (zones->parsed()) return cli::RunZones(zones_options, std::cout);
     if (contact->parsed()) return cli::RunContact(contact_options, std::cout);
     if (robot->parsed()) return cli::RunRobot(robot_options, std::cout);
+    if (plan->parsed()) return cli::RunPlan(plan_options, std::cout);
     if (simulate->parsed()) return cli::RunSimulate(simulate_options, std::cout);
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as "errors" with exit code 0.
@@ -282,6 +327,7 @@ int main(int argc, char** argv) {
               << (zones->parsed()      ? "zones "
                   : contact->parsed()  ? "contact "
                   : robot->parsed()    ? "robot "
+                  : plan->parsed()     ? "plan "
                   : simulate->parsed() ? "simulate "
                                        : "")
               << "--help')\n";

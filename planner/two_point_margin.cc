@@ -34,14 +34,13 @@ Eigen::Vector2d PlanarTwoPointPose::ToHole(const Eigen::Vector2d& p_LO) const {
   return bottom_centre + p_LO.x() * Eigen::Vector2d(c, s) + p_LO.y() * Eigen::Vector2d(-s, c);
 }
 
-PlanarTwoPointPose CalcPlanarTwoPointPose(double r, double R, double depth) {
-  FM_DEMAND(r > 0 && r < R && depth > 0 && std::isfinite(depth),
-            "CalcPlanarTwoPointPose: demands 0 < r < R and a positive depth");
-  const TwoPointContact contact = CalcTwoPointContactAtDepth(r, R, depth);
+namespace {
+
+PlanarTwoPointPose MakePose(double r, double R, double tilt, double depth) {
   PlanarTwoPointPose pose;
-  pose.tilt = contact.tilt;
+  pose.tilt = tilt;
   pose.depth = depth;
-  const double c = std::cos(pose.tilt), s = std::sin(pose.tilt);
+  const double c = std::cos(tilt), s = std::sin(tilt);
   pose.bottom_centre = {R - r * c, -depth};  // A = B + r (cos θ, sin θ) lies on x = R
   pose.corner = pose.bottom_centre + r * Eigen::Vector2d(c, s);
   pose.edge = {-R, 0};
@@ -49,6 +48,20 @@ PlanarTwoPointPose CalcPlanarTwoPointPose(double r, double R, double depth) {
   pose.edge_normal = {c, s};
   pose.corner_in_hole = pose.corner.y() < 0;
   return pose;
+}
+
+}  // namespace
+
+PlanarTwoPointPose CalcPlanarTwoPointPose(double r, double R, double depth) {
+  FM_DEMAND(r > 0 && r < R && depth > 0 && std::isfinite(depth),
+            "CalcPlanarTwoPointPose: demands 0 < r < R and a positive depth");
+  return MakePose(r, R, CalcTwoPointContactAtDepth(r, R, depth).tilt, depth);
+}
+
+PlanarTwoPointPose CalcPlanarTwoPointPoseAtTilt(double r, double R, double tilt) {
+  FM_DEMAND(r > 0 && r < R && tilt > 0 && tilt < std::numbers::pi / 2,
+            "CalcPlanarTwoPointPoseAtTilt: demands 0 < r < R and a tilt in (0, pi/2)");
+  return MakePose(r, R, tilt, CalcTwoPointContactAtTilt(r, R, tilt)->depth);
 }
 
 double PlanarTwoPointMargin(const PlanarTwoPointPose& pose, double mu, double widening,

@@ -36,6 +36,10 @@ struct PlanarTwoPointPose {
 
 // The pose at depth l (> 0). Demands 0 < r < R.
 PlanarTwoPointPose CalcPlanarTwoPointPose(double r, double R, double depth);
+// The pose at tilt θ in (0, π/2), from Whitney's relation in closed form (no root to find:
+// the form the planner's optimisation samples). Its depth may come out ≤ 0 for a tilt too
+// large to fit the mouth; corner_in_hole is then false.
+PlanarTwoPointPose CalcPlanarTwoPointPoseAtTilt(double r, double R, double tilt);
 
 // The margin (m) of O (p_LO, in the peg frame) at `pose` for friction μ ≥ 0 and a widening
 // w ≥ 0 of the cone at K (rad); half-angles must stay below π/2.

@@ -40,6 +40,10 @@ TEST(PlanarTwoPointPose, SatisfiesTheContactGeometry) {
     EXPECT_NEAR((pose.edge - left).dot(e), 0, kGeomTol) << depth;
     EXPECT_NEAR(pose.ToHole(Eigen::Vector2d(r, 0)).x(), R, kGeomTol);
     EXPECT_TRUE(pose.corner_in_hole);
+    // The closed form at that tilt gives the same pose.
+    const PlanarTwoPointPose again = CalcPlanarTwoPointPoseAtTilt(r, R, pose.tilt);
+    EXPECT_NEAR(again.depth, depth, 1e-12);
+    EXPECT_NEAR((again.bottom_centre - pose.bottom_centre).norm(), 0, 1e-12);
   }
 }
 

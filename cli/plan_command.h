@@ -1,0 +1,27 @@
+#pragma once
+// `finemotion plan TASK.yaml [-o plan.json] [--strategy NAME] [--no-search] [--json]`: plans
+// a strategy for the task (planner/strategy.h), prints the report (text or JSON) and writes
+// the plan file (finemotion.plan/1) with -o.
+
+#include <ostream>
+#include <string>
+
+namespace finemotion::cli {
+
+struct PlanOptions {
+  std::string task_path;
+  std::string output_path;  // -o: the plan file
+  std::string strategy = "auto";
+  bool no_search = false;
+  bool json = false;
+  std::string report_path;  // --report FILE: the report instead of stdout
+};
+
+// Returns 0 when planned, 1 when infeasible; bad input (a task file error, an unknown
+// strategy, a strategy that does not apply to the task's kind) throws io::InputError (2).
+int RunPlan(const PlanOptions& options, std::ostream& out);
+
+// The strategies for --help: "name  description" lines.
+std::string StrategyHelp();
+
+}  // namespace finemotion::cli

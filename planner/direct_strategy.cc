@@ -1,0 +1,114 @@
+// Direct entry (PHYSICS.md §6, §8): the peg fits the mouth without contact (|δ| within the
+// direct window), or a chamfer captures it (|δ| within the chamfer width plus the radial
+// clearance, and tan α > μ so that it slides down the face). The plan is a guarded,
+// compliant insertion: approach above the nominal axis, descend under position control to
+// the mouth, then push down with zero lateral force and zero moment about the bottom centre
+// (the hand-written data/plans/guarded_insertion_3d.json).
+
+#include <cmath>
+#include <sstream>
+
+#include "planner/entry_analysis.h"
+#include "planner/plan_builder.h"
+#include "planner/section.h"
+#include "planner/strategies.h"
+
+namespace finemotion::planner::detail {
+namespace {
+
+constexpr double kDescendSpeed = 0.005;  // m/s under position control, to the mouth
+constexpr double kInsertDamping = 400;   // 1/s, of moments too: the insertion is all force
+
+}  // namespace
+
+PlanResult PlanDirect(const io::Task& task, const PlanOptions& /*options*/) {
+  constexpr std::string_view kName = "direct";
+  if (task.kind != io::TaskKind::kPegInHole) {
+    return NotPlanned(PlanStatus::kInvalidTask, kName, "direct needs a peg_in_hole task");
+  }
+  const EntryAnalysis a = AnalyzeEntry(task);
+  const double delta = a.position_uncertainty;
+  const bool chamfer = a.chamfer.has_value() && a.chamfer->slides;
+  const double window =
+      chamfer ? std::max(a.chamfer->capture_window, a.direct_window) : a.direct_window;
+  const double margin = window - delta;
+  if (!(margin >= 0)) {
+    std::ostringstream why;
+    why << "the position uncertainty " << delta * 1e3 << " mm exceeds the "
+        << (chamfer ? "chamfer's capture window " : "direct window ") << window * 1e3 << " mm";
+    return NotPlanned(PlanStatus::kInfeasible, kName, why.str());
+  }
+  const Section s = SectionOf(task);
+  control::Plan plan = StartPlan(task, kName);
+
+  control::Phase approach;
+  approach.name = "approach";
+  approach.spec.position.start = s.Point(0, kApproachClearance + 0.003);
+  approach.guards = {
+      ForceGuard(-s.up, kUnexpectedContact, 0.01, "failure", control::FailureReason::kMissed),
+      TimeoutGuard(kApproachTime, "descend")};
+
+  control::Phase descend;
+  descend.name = "descend";
+  descend.spec.position.kind = control::VectorTrajectory::Kind::kLinear;
+  descend.spec.position.velocity = -kDescendSpeed * s.up;
+  descend.spec.position.duration = INFINITY;
+  descend.position_relative = true;
+  descend.orientation_from_current = true;
+  const double to_mouth = kApproachClearance + 0.003;
+  descend.guards = {ForceGuard(-s.up, 6 * kTouch, 0.01, "insert"),
+                    DisplacementGuard(-s.up, to_mouth + 0.001, "insert"),
+                    TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};
+
+  control::Phase insert;
+  insert.name = "insert";
+  insert.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
+  insert.spec.sigma_tau = s.SigmaTau(0, 0, 1);
+  insert.orientation_from_current = true;
+  insert.spec.force.start = -kInsertPush * s.up;
+  control::ControllerGains press = PressGains(plan);
+  press.moment_ki = 0;
+  press.kvf_moment = kInsertDamping;
+  insert.gains = press;
+  insert.guards = {DisplacementGuard(-s.up, plan.success.depth, "success"),
+                   TimeoutGuard(kInsertTimeout + 2, "failure", control::FailureReason::kJammed)};
+  plan.phases = {approach, descend, insert};
+
+  Certificate cert;
+  cert.kind = "zone_distance";
+  cert.quantity = chamfer ? "distance from the position uncertainty to the edge of the "
+                            "chamfer's capture window"
+                          : "distance from the position uncertainty to the edge of the direct "
+                            "(no-contact) window";
+  cert.unit = "m";
+  cert.margin = margin;
+  cert.guaranteed = true;
+  cert.worst_case = {{"position_offset_m", delta},
+                     {"orientation_offset_rad", a.orientation_uncertainty}};
+  cert.choice = {{"window_m", window}};
+  cert.uncertainty = {
+      {"position_offset_m", {-delta, delta}},
+      {"orientation_offset_rad", {-a.orientation_uncertainty, a.orientation_uncertainty}}};
+  cert.nominal_choice = "the same: a direct entry has no parameter to choose";
+  cert.nominal_margin = margin;
+  cert.assumptions = {chamfer ? "the peg slides down the chamfer face: tan(alpha) > mu_high"
+                              : "the peg's axis within theta_u of the hole's"};
+  for (const std::string& w : a.warnings) cert.assumptions.push_back("analysis warning: " + w);
+
+  PlanResult result;
+  result.status = PlanStatus::kPlanned;
+  result.strategy = std::string(kName);
+  result.certificate = cert;
+  std::ostringstream summary;
+  summary << "Direct entry" << (chamfer ? " guided by the chamfer" : "")
+          << ": descend on the nominal axis under position control to the mouth, then push "
+             "the peg in with zero lateral force and zero moment about its bottom centre. The "
+             "position uncertainty of "
+          << delta * 1e3 << " mm is within the " << (chamfer ? "capture" : "direct")
+          << " window of " << window * 1e3 << " mm by " << margin * 1e3 << " mm.";
+  result.summary = summary.str();
+  result.plan = std::move(plan);
+  return result;
+}
+
+}  // namespace finemotion::planner::detail

@@ -1,0 +1,200 @@
+// One-point entry (PHYSICS.md §6, reconstructed; the paper's eq. 21 is lost): tilt the peg
+// by θ0, lower it with its lowest corner C inside the mouth until its side touches the mouth
+// edge K, set O := K and push toward K with a moment that uprights the peg; it pivots about
+// K, sliding in, and a compliant insertion finishes. The phases are those of the
+// hand-written data/plans/planar_one_point.json, with every number derived from the task.
+
+#include <cmath>
+#include <sstream>
+
+#include "planner/entry_analysis.h"
+#include "planner/plan_builder.h"
+#include "planner/section.h"
+#include "planner/strategies.h"
+#include "planner/whitney.h"
+
+namespace finemotion::planner::detail {
+namespace {
+
+// The pivot stops this short of upright, as a fraction of the wedging onset tilt c/μ
+// (PHYSICS.md §8): well inside the range where a compliant push cannot wedge the peg.
+constexpr double kResidualOfWedgingTilt = 0.4;
+constexpr double kPivotTimeout = 2.0;   // s
+constexpr double kWedgedDwell = 0.1;    // s: two-point contact held this long in the pivot
+constexpr double kPivotGainKp = 10000;  // 1/s²: a stiff hold while lowering onto K
+constexpr double kPivotGainKv = 200;    // 1/s
+// The insertion's O is optimised over contacts at least this many times the wedging depth.
+constexpr double kBeyondWedging = 1.1;
+
+}  // namespace
+
+PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options) {
+  constexpr std::string_view kName = "one_point";
+  if (task.kind != io::TaskKind::kPegInHole) {
+    return NotPlanned(PlanStatus::kInvalidTask, kName, "one_point needs a peg_in_hole task");
+  }
+  const EntryAnalysis a = AnalyzeEntry(task);
+  const double r = a.peg_radius, R = a.hole_radius;
+  const double theta0 = a.one_point.tilt;
+  const double delta = a.position_uncertainty;
+  if (!(theta0 > 0)) {
+    return NotPlanned(PlanStatus::kInfeasible, kName,
+                      "the orientation uncertainty is at least the friction angle: no tilt "
+                      "is sure to stick at the mouth edge (PHYSICS.md section 6)");
+  }
+  const double margin = a.one_point.delta_max - delta;
+  if (!(margin > 0)) {
+    std::ostringstream why;
+    why << "the position uncertainty " << delta * 1e3 << " mm exceeds the one-point entry zone "
+        << a.one_point.delta_max * 1e3 << " mm";
+    return NotPlanned(PlanStatus::kInfeasible, kName, why.str());
+  }
+  const Section s = SectionOf(task);
+  control::Plan plan = StartPlan(task, kName);
+  const double c = std::cos(theta0), sn = std::sin(theta0);
+
+  // Approach: the lowest corner C = B − r (cos θ0, sin θ0) over the middle of the window,
+  // which starts at K (a = −R), kApproachClearance above the mouth.
+  const Eigen::Vector2d corner(-R + 0.5 * a.one_point.window, kApproachClearance);
+  const Eigen::Vector2d bottom = corner + r * Eigen::Vector2d(c, sn);
+  control::Phase approach;
+  approach.name = "approach";
+  approach.spec.position.start = s.Point(bottom.x(), bottom.y());
+  approach.spec.orientation.R_WL_start = s.Tilt(theta0);
+  approach.guards = {
+      ForceGuard(-s.up, kUnexpectedContact, 0.01, "failure", control::FailureReason::kMissed),
+      TimeoutGuard(kApproachTime, "descend")};
+
+  // Descend: force-controlled along −up, held stiffly elsewhere, until C lands (missed: on
+  // the top surface) or the side meets K (the force turns toward −across).
+  control::Phase descend;
+  descend.name = "descend";
+  descend.spec.sigma_f = s.SigmaF(1, 0, 1);
+  descend.position_relative = true;
+  descend.orientation_from_current = true;
+  descend.spec.force.start = -kPress * s.up;
+  control::ControllerGains stiff = PressGains(plan);
+  stiff.kp_position = stiff.kp_orientation = kPivotGainKp;
+  stiff.kv_position = stiff.kv_orientation = kPivotGainKv;
+  descend.gains = stiff;
+  descend.guards = {
+      ForceGuard(-s.up, kTouch, kTouchDwell, "failure", control::FailureReason::kMissed),
+      ForceGuard(-s.across, 0.4 * kTouch, kTouchDwell, "pivot"),
+      TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};
+
+  // Pivot about K: O := K fixed in W, push toward K along the side's normal, a moment of
+  // push × r turning the peg upright (negative about `turn`).
+  const Eigen::Vector3d K = s.Point(-R, 0);
+  control::Phase pivot;
+  pivot.name = "pivot";
+  pivot.spec.reference_point.kind = control::ReferencePointRule::Kind::kWorldFixed;
+  pivot.spec.reference_point.p_WO0 = K;
+  pivot.spec.sigma_f = s.SigmaF(0, 0, 1);
+  pivot.spec.sigma_tau = s.SigmaTau(0, 1, 1);
+  pivot.spec.position.start = K;
+  pivot.orientation_from_current = true;
+  pivot.spec.force.start = -kPress * s.Direction(Eigen::Vector2d(c, sn));
+  pivot.spec.moment.start = -kPress * r * s.turn;
+  control::ControllerGains press = PressGains(plan);
+  press.moment_ki = 0;
+  pivot.gains = press;
+  const double mu_high = a.mu_high > 0 ? a.mu_high : a.mu_low;
+  const double wedging_tilt =
+      mu_high > 0 ? a.clearance_ratio / mu_high : a.whitney.at_check_depth.tilt;
+  const double residual = std::min(kResidualOfWedgingTilt * wedging_tilt, 0.5 * theta0);
+  pivot.guards = {
+      ContactStateGuard("two_point", kWedgedDwell, "failure", control::FailureReason::kWedged),
+      RotationGuard(s.turn, -(theta0 - residual), "insert"),
+      TimeoutGuard(kPivotTimeout, "failure", control::FailureReason::kTimeout)};
+
+  // Insert: zero moment, push along −up, O where the two-point zone is widest for the
+  // contacts the pivot can leave (tilt up to the residual plus θ_u, relative to the true
+  // hole; its sign is not known, so O stays on the axis). Contacts shallower than the wedging depth
+  // μ D are left out of that worst case: no O turns the peg there (planner/two_point_margin.h), so
+  // including them would only drag O toward the bottom. When even the rest has no positive margin,
+  // O is the bottom centre.
+  const double wedging_depth = 2 * mu_high * R;
+  double tilt_high = residual + a.orientation_uncertainty;
+  if (wedging_depth > 0 && wedging_depth < task.success.depth) {
+    tilt_high =
+        std::min(tilt_high, CalcTwoPointContactAtDepth(r, R, kBeyondWedging * wedging_depth).tilt);
+  }
+  const TwoPointChoice insert_point =
+      ChooseTwoPointPoint(task, tilt_high, residual, /*on_axis=*/true, options.robust);
+  const bool robust_insert = insert_point.robust.margin > 0;
+  control::Phase insert;
+  insert.name = "insert";
+  if (robust_insert) {
+    insert.spec.reference_point.p_LO0 =
+        s.PegPoint(Eigen::Vector2d(insert_point.robust.design(0), insert_point.robust.design(1)));
+  }
+  insert.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
+  insert.spec.sigma_tau = s.SigmaTau(0, 0, 1);
+  insert.position_relative = true;
+  insert.orientation_from_current = true;
+  insert.spec.force.start = -kInsertPush * s.up;
+  insert.gains = PressGains(plan);
+  insert.guards = {DisplacementGuard(-s.up, plan.success.depth, "success"),
+                   TimeoutGuard(kInsertTimeout, "failure", control::FailureReason::kJammed)};
+  plan.phases = {approach, descend, pivot, insert};
+
+  Certificate cert;
+  cert.kind = "zone_distance";
+  cert.quantity = "distance from the position uncertainty to the edge of the one-point entry zone";
+  cert.unit = "m";
+  cert.margin = margin;
+  cert.guaranteed = true;
+  cert.worst_case = {{"position_offset_m", delta},
+                     {"orientation_offset_rad", a.orientation_uncertainty},
+                     {"mu", a.mu_low}};
+  cert.choice = {{"tilt_rad", theta0},
+                 {"window_m", a.one_point.window},
+                 {"delta_max_m", a.one_point.delta_max}};
+  cert.uncertainty = {
+      {"position_offset_m", {-delta, delta}},
+      {"orientation_offset_rad", {-a.orientation_uncertainty, a.orientation_uncertainty}},
+      {"mu", {a.mu_low, a.mu_high}}};
+  cert.nominal_choice =
+      "tilt = friction angle (no allowance for the orientation uncertainty): sticking at K is "
+      "then not guaranteed, leaving only the direct window";
+  cert.nominal_margin = a.orientation_uncertainty > 0 ? a.direct_window - delta : margin;
+  cert.assumptions = {
+      "the one-point window is a reconstruction (PHYSICS.md section 6): checked by simulation",
+      "sticking at K uses the lowest friction of the range; tilt evaluated at phi - 2 theta_u"};
+  if (robust_insert) {
+    cert.choice.emplace_back("insert_p_LO_across_m", insert_point.robust.design(0));
+    cert.choice.emplace_back("insert_p_LO_axis_m", insert_point.robust.design(1));
+    std::ostringstream note;
+    note << "the insertion's O keeps a two-point margin of at least "
+         << insert_point.robust.margin * 1e3 << " mm for contacts with tilt up to " << tilt_high
+         << " rad (deeper than " << kBeyondWedging << " mu D); shallower "
+         << "two-point contacts can wedge for any O";
+    cert.assumptions.push_back(note.str());
+  } else {
+    cert.assumptions.push_back(
+        "the insertion's O is the bottom centre: no O has a positive two-point margin for the "
+        "contacts the pivot can leave");
+  }
+  if (s.dimension == 3) {
+    cert.assumptions.push_back(
+        "3D: the analysis is exact in the plane of tilt (x-z); offsets across it are "
+        "approximate and must be checked by simulation");
+  }
+  PlanResult result;
+  result.status = PlanStatus::kPlanned;
+  result.strategy = std::string(kName);
+  result.certificate = cert;
+  std::ostringstream summary;
+  summary << "One-point entry: tilt the peg by " << theta0 * 180 / M_PI
+          << " deg, land its lowest corner in the " << a.one_point.window * 1e3
+          << " mm window at the mouth edge K, pivot about K with O = K until it is within "
+          << residual * 180 / M_PI << " deg of upright, then push it in with zero moment about "
+          << "its bottom centre. The position uncertainty of " << delta * 1e3
+          << " mm is inside the one-point entry zone of " << a.one_point.delta_max * 1e3
+          << " mm by " << margin * 1e3 << " mm.";
+  result.summary = summary.str();
+  result.plan = std::move(plan);
+  return result;
+}
+
+}  // namespace finemotion::planner::detail

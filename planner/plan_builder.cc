@@ -1,0 +1,120 @@
+#include "planner/plan_builder.h"
+
+#include <cmath>
+#include <utility>
+
+#include "geometry/demand.h"
+
+namespace finemotion::planner {
+namespace {
+
+// Damping of force-controlled directions while pressing (1/s): the value the hand-written
+// plans of data/plans/ were tuned with in the simulator (docs/control.md, "Damping in
+// force-controlled directions").
+constexpr double kPressDamping = 400;
+
+control::Guard WithNext(control::Guard guard, std::string next, control::FailureReason reason) {
+  FM_DEMAND((next == control::kFailureTarget) == (reason != control::FailureReason::kNone),
+            "a guard names a failure reason iff it leads to failure");
+  guard.next = std::move(next);
+  guard.reason = reason;
+  return guard;
+}
+
+}  // namespace
+
+control::Plan StartPlan(const io::Task& task, std::string_view strategy) {
+  control::Plan plan;
+  plan.strategy = std::string(strategy);
+  plan.task.kind = task.kind;
+  plan.task.dimension = task.dimension;
+  plan.task.peg = task.peg;
+  plan.task.hole = task.hole;
+  plan.task.base = task.base;
+  plan.task.friction = task.friction;
+  plan.task.source = task.source;
+  if (task.kind == io::TaskKind::kPegInHole) {
+    plan.success.depth = task.success.depth;
+    plan.success.tilt = task.success.tilt;
+  } else {
+    plan.success.sliding = task.success.sliding;
+    plan.success.flush_tilt = task.success.flush_tilt;
+  }
+  plan.limits.force = task.limits.force;
+  plan.limits.moment = task.limits.moment;
+  plan.limits.time = task.limits.time;
+  plan.controller.rate_hz = task.controller.rate;
+  plan.controller.gains = task.controller.gains;
+  return plan;
+}
+
+Eigen::Vector3d Up(const io::Task& task) {
+  return task.dimension == 2 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+}
+
+control::Guard ForceGuard(const Eigen::Vector3d& axis, double above, double dwell, std::string next,
+                          control::FailureReason reason) {
+  control::Guard g;
+  g.kind = control::Guard::Kind::kForce;
+  g.axis = axis;
+  g.comparison = control::Guard::Comparison::kAbove;
+  g.threshold = above;
+  g.dwell = dwell;
+  return WithNext(g, std::move(next), reason);
+}
+
+control::Guard DisplacementGuard(const Eigen::Vector3d& axis, double distance, std::string next,
+                                 control::FailureReason reason) {
+  control::Guard g;
+  g.kind = control::Guard::Kind::kDisplacement;
+  g.axis = axis;
+  g.distance = distance;
+  return WithNext(g, std::move(next), reason);
+}
+
+control::Guard RotationGuard(const Eigen::Vector3d& axis, double angle, std::string next,
+                             control::FailureReason reason) {
+  control::Guard g;
+  g.kind = control::Guard::Kind::kRotation;
+  g.axis = axis;
+  g.angle = angle;
+  return WithNext(g, std::move(next), reason);
+}
+
+control::Guard ZeroMomentGuard(double tolerance, double dwell, std::string next) {
+  control::Guard g;
+  g.kind = control::Guard::Kind::kZeroMoment;
+  g.has_axis = false;
+  g.tolerance = tolerance;
+  g.dwell = dwell;
+  return WithNext(g, std::move(next), control::FailureReason::kNone);
+}
+
+control::Guard ContactStateGuard(std::string_view state, double dwell, std::string next,
+                                 control::FailureReason reason) {
+  control::Guard g;
+  g.kind = control::Guard::Kind::kContactState;
+  g.state = std::string(state);
+  g.dwell = dwell;
+  return WithNext(g, std::move(next), reason);
+}
+
+control::Guard TimeoutGuard(double after, std::string next, control::FailureReason reason) {
+  control::Guard g;
+  g.kind = control::Guard::Kind::kTimeout;
+  g.after = after;
+  return WithNext(g, std::move(next), reason);
+}
+
+Eigen::Matrix3d RotationZ(double angle) {
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+control::ControllerGains PressGains(const control::Plan& plan) {
+  control::ControllerGains gains = plan.controller.gains;
+  gains.force_ki = 0;
+  gains.kvf_force = kPressDamping;
+  return gains;
+}
+
+}  // namespace finemotion::planner

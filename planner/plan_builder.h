@@ -1,0 +1,58 @@
+#pragma once
+// The pieces every strategy assembles a plan from (control/plan.h): the task's digest and
+// its success, limits and controller sections copied into the plan, guards by kind, and the
+// motions the shipped strategies share. All in SI, in the nominal hole frame W (y up in 2D,
+// z up in 3D), the peg frame L = P (origin at the centre of the peg's bottom face).
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+
+#include "control/plan.h"
+#include "io/task.h"
+
+namespace finemotion::planner {
+
+// The motion constants every strategy shares. They are the values the hand-written plans of
+// data/plans/ were tuned with in the simulator on 0.2 kg pegs.
+inline constexpr double kApproachClearance = 0.002;  // m: lowest point above the mouth
+inline constexpr double kApproachTime = 1.0;         // s: to settle at the approach pose
+inline constexpr double kUnexpectedContact = 1.0;    // N: a contact while approaching
+inline constexpr double kTouch = 0.05;               // N: a contact recognised while pressing
+inline constexpr double kTouchDwell = 0.002;         // s
+inline constexpr double kPress = 0.5;                // N: the push while seeking contact
+inline constexpr double kInsertPush = 1.0;           // N: the push while inserting
+inline constexpr double kDescendTimeout = 3.0;       // s
+inline constexpr double kInsertTimeout = 4.0;        // s
+
+// A plan with the task's digest, success criteria, limits and controller settings, the
+// strategy's name, and no phases yet.
+control::Plan StartPlan(const io::Task& task, std::string_view strategy);
+
+// The unit vector "up the hole" (y in 2D, z in 3D) and "across" (x).
+Eigen::Vector3d Up(const io::Task& task);
+
+// Guards (control::Guard). `next` is a phase name, "success" or "failure"; a failure guard
+// takes its reason.
+control::Guard ForceGuard(const Eigen::Vector3d& axis, double above, double dwell, std::string next,
+                          control::FailureReason reason = control::FailureReason::kNone);
+control::Guard DisplacementGuard(const Eigen::Vector3d& axis, double distance, std::string next,
+                                 control::FailureReason reason = control::FailureReason::kNone);
+control::Guard RotationGuard(const Eigen::Vector3d& axis, double angle, std::string next,
+                             control::FailureReason reason = control::FailureReason::kNone);
+control::Guard ZeroMomentGuard(double tolerance, double dwell, std::string next);
+control::Guard ContactStateGuard(std::string_view state, double dwell, std::string next,
+                                 control::FailureReason reason = control::FailureReason::kNone);
+control::Guard TimeoutGuard(double after, std::string next,
+                            control::FailureReason reason = control::FailureReason::kNone);
+
+// A rotation about z by `angle` (rad): the planar tilt, counter-clockwise positive.
+Eigen::Matrix3d RotationZ(double angle);
+
+// Gains of a phase that presses with a force set-point: no integral action (the set-point is
+// met through the contact's stiffness, and an integrator winds up against a stiff wall) and
+// strong damping of the force-controlled directions (eq. 14's F*_s), which the contact's
+// impacts need; the plan's other gains kept.
+control::ControllerGains PressGains(const control::Plan& plan);
+
+}  // namespace finemotion::planner

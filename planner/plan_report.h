@@ -1,0 +1,19 @@
+#pragma once
+// The report of `finemotion plan`: for people, the status, the summary, a table of the
+// phases (O, Σ_f, Σ_τ, set-points, guards, with units) and the certificate in one paragraph;
+// for machines, one JSON object "finemotion.plan_report/1" with the same and the plan.
+
+#include <string>
+
+#include "planner/strategy.h"
+
+namespace finemotion::planner {
+
+std::string PlanReportText(const PlanResult& result, const std::string& task_source);
+std::string PlanReportJson(const PlanResult& result, const std::string& task_source);
+
+// The plan file's text: the plan with the certificate embedded (control::WritePlanJson).
+// Demands result.status == kPlanned.
+std::string PlanFileJson(const PlanResult& result);
+
+}  // namespace finemotion::planner

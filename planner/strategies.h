@@ -1,0 +1,52 @@
+#pragma once
+// The strategies behind PlanTask (planner/strategy.h), one function each. Internal to
+// planner/: users call PlanTask with a strategy name.
+
+#include "planner/strategy.h"
+
+namespace finemotion::planner::detail {
+
+// Stacking (paper §4.1): guarded move, then zero moment about two in-plane axes with O at
+// the contact-face centroid. planner/stacking_strategy.cc
+PlanResult PlanStacking(const io::Task& task, const PlanOptions& options);
+
+// Peg-in-hole, in the plane of tilt (planner/section.h): in 2D the task's plane, in 3D the
+// x-z section.
+// One-point entry (PHYSICS.md §6): tilt, land the lowest corner in the mouth, pivot about
+// the mouth edge K with O := K, insert. planner/one_point_strategy.cc
+PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options);
+// Two-point contact (paper Fig. 4): enter with a small tilt, and in two-point contact keep
+// zero moment about an O chosen robustly inside the zone Z_cw, pushing down.
+// planner/two_point_strategy.cc
+PlanResult PlanTwoPoint(const io::Task& task, const PlanOptions& options);
+// Direct entry, with or without a chamfer's guidance: a guarded, compliant insertion.
+// planner/direct_strategy.cc
+PlanResult PlanDirect(const io::Task& task, const PlanOptions& options);
+
+// Baselines for comparison (never chosen by auto). planner/baseline_strategies.cc
+PlanResult PlanPositionOnly(const io::Task& task, const PlanOptions& options);
+PlanResult PlanPassiveCompliance(const io::Task& task, const PlanOptions& options);
+PlanResult PlanSpiralSearch(const io::Task& task, const PlanOptions& options);
+
+// The robust reference point of a two-point phase (planner/two_point_strategy.cc): O in the
+// peg frame maximising the worst-case two-point margin over contacts with tilt in
+// [tilt at success_depth, tilt_high], friction over the task's range and the mouth edge's
+// cone widened by up to θ_u; and the nominal choice (the best O for the nominal contact at
+// nominal_tilt alone) with its worst case over the same box.
+struct TwoPointChoice {
+  RobustResult robust;
+  Eigen::VectorXd nominal_design;
+  double nominal_margin = 0;
+  SearchBox uncertainty;  // (tilt rad, mu, widening rad)
+  Eigen::VectorXd nominal_u;
+};
+// `on_axis`: O stays on the peg's axis, for a contact whose side is not known (a 3D tilt in
+// any direction, or a planar tilt of either sign); otherwise the contact is that of
+// planner/two_point_margin.h (tilted toward −across) and O may move across.
+TwoPointChoice ChooseTwoPointPoint(const io::Task& task, double tilt_high, double nominal_tilt,
+                                   bool on_axis, const RobustOptions& options);
+
+// A result with status kInvalidTask or kInfeasible and its reason.
+PlanResult NotPlanned(PlanStatus status, std::string_view strategy, std::string reason);
+
+}  // namespace finemotion::planner::detail

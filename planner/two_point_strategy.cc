@@ -1,0 +1,221 @@
+// Two-point contact (paper §4.2, Fig. 4; PHYSICS.md §6): enter with a small tilt toward a
+// known side; once the peg is in the bore, keep zero moment about a reference point O and
+// push down with zero lateral force. In two-point contact every reaction in the friction
+// cones turns the peg upright about O iff O lies in the zone Z_cw, whatever the push
+// (planner/two_point_margin.h). O is fixed in the peg and chosen by the robust max–min of
+// planner/robust_max_min.h to keep the widest margin over the two-point contacts the task's
+// uncertainty can produce: tilt up to the commanded tilt plus θ_u (the shallowest contact,
+// where the zone is narrowest), friction over its range, the cone at the mouth edge widened
+// by up to θ_u.
+//
+// In 3D the tilt's direction is unknown: the peg enters upright, O stays on its axis (the
+// design box has zero width across), and the margin is that of the diametral section in
+// the plane of tilt, where the planar analysis is exact for a cylinder.
+
+#include <cmath>
+#include <sstream>
+
+#include "planner/entry_analysis.h"
+#include "planner/plan_builder.h"
+#include "planner/section.h"
+#include "planner/strategies.h"
+#include "planner/two_point_margin.h"
+#include "planner/whitney.h"
+
+namespace finemotion::planner::detail {
+namespace {
+
+constexpr double kEntryDepth = 0.002;   // m below the mouth where the two-point phase begins
+constexpr double kTwoPointTimeout = 4;  // s
+
+struct TwoPointProblem {
+  SearchBox design;       // O = (across, along the axis) in the peg frame, m
+  SearchBox uncertainty;  // (tilt rad, mu, widening rad)
+  Eigen::VectorXd nominal_u;
+  MarginFunction margin;
+};
+
+TwoPointProblem MakeProblem(const io::Task& task, double tilt_high, double nominal_tilt,
+                            bool on_axis) {
+  const EntryAnalysis a = AnalyzeEntry(task);
+  TwoPointProblem p;
+  const double r = a.peg_radius, R = a.hole_radius, theta_u = a.orientation_uncertainty;
+  // The deepest two-point contact that matters is at the success depth, below which the
+  // phase has ended; the shallowest comes with the largest tilt.
+  const double tilt_low =
+      std::min(CalcTwoPointContactAtDepth(r, R, task.success.depth).tilt, tilt_high);
+  p.uncertainty.lower = Eigen::Vector3d(tilt_low, a.mu_low, 0);
+  p.uncertainty.upper = Eigen::Vector3d(tilt_high, a.mu_high, theta_u);
+  p.nominal_u = Eigen::Vector3d(std::clamp(nominal_tilt, tilt_low, tilt_high),
+                                0.5 * (a.mu_low + a.mu_high), 0);
+  const double across = on_axis ? 0.0 : r;
+  p.design.lower = Eigen::Vector2d(-across, 0);
+  p.design.upper = Eigen::Vector2d(across, task.peg.length);
+  p.margin = [r, R](const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
+    const PlanarTwoPointPose pose = CalcPlanarTwoPointPoseAtTilt(r, R, u(0));
+    return PlanarTwoPointMargin(pose, u(1), u(2), Eigen::Vector2d(x(0), x(1)));
+  };
+  return p;
+}
+
+}  // namespace
+
+TwoPointChoice ChooseTwoPointPoint(const io::Task& task, double tilt_high, double nominal_tilt,
+                                   bool on_axis, const RobustOptions& options) {
+  const TwoPointProblem problem = MakeProblem(task, tilt_high, nominal_tilt, on_axis);
+  TwoPointChoice choice;
+  choice.uncertainty = problem.uncertainty;
+  choice.nominal_u = problem.nominal_u;
+  // The nominal choice: the best O for the nominal contact alone (no uncertainty).
+  const SearchBox nominal_box{problem.nominal_u, problem.nominal_u};
+  const RobustResult nominal = SolveRobustMaxMin(problem.margin, problem.design, nominal_box,
+                                                 problem.design.Centre(), options);
+  choice.nominal_design = nominal.design;
+  const WorstCase nominal_worst =
+      FindWorstCase(problem.margin, nominal.design, problem.uncertainty, options);
+  const WorstCase nominal_dense =
+      DenseRecheck(problem.margin, nominal.design, problem.uncertainty, options.recheck_samples);
+  choice.nominal_margin = std::min(nominal_worst.value, nominal_dense.value);
+  // The robust choice, started from the nominal one.
+  choice.robust = SolveRobustMaxMin(problem.margin, problem.design, problem.uncertainty,
+                                    nominal.design, options);
+  return choice;
+}
+
+PlanResult PlanTwoPoint(const io::Task& task, const PlanOptions& options) {
+  constexpr std::string_view kName = "two_point";
+  if (task.kind != io::TaskKind::kPegInHole) {
+    return NotPlanned(PlanStatus::kInvalidTask, kName, "two_point needs a peg_in_hole task");
+  }
+  const EntryAnalysis a = AnalyzeEntry(task);
+  const Section s = SectionOf(task);
+  const double r = a.peg_radius, R = a.hole_radius, theta_u = a.orientation_uncertainty;
+  // In 2D, a tilt of θ_u toward −across makes the side of the two-point contact known (the
+  // true tilt is then in [0, 2 θ_u]); in 3D the peg enters upright (see above).
+  const double tilt = s.dimension == 2 ? theta_u : 0.0;
+  const double success_depth = task.success.depth;
+  if (tilt + theta_u <= 0) {
+    // No tilt at all: the peg cannot meet two-point contact; a direct insertion is the plan.
+    return NotPlanned(PlanStatus::kInfeasible, kName,
+                      "with no orientation uncertainty and no tilt there is no two-point "
+                      "contact to plan for: use direct");
+  }
+  const TwoPointChoice chosen =
+      ChooseTwoPointPoint(task, tilt + theta_u, tilt, /*on_axis=*/true, options.robust);
+  const RobustResult& robust = chosen.robust;
+  const double nominal_margin = chosen.nominal_margin;
+  const SearchBox& box = chosen.uncertainty;
+
+  Certificate cert;
+  cert.kind = "moment_margin";
+  cert.quantity =
+      "clockwise (uprighting) moment about O per newton of contact reaction, the least over "
+      "every edge of both friction cones: the distance from O into the zone Z_cw";
+  cert.unit = "m";
+  cert.margin = robust.margin;
+  cert.guaranteed = robust.margin > 0;
+  const PlanarTwoPointPose worst_pose = CalcPlanarTwoPointPoseAtTilt(r, R, robust.worst_case.u(0));
+  cert.worst_case = {{"tilt_rad", robust.worst_case.u(0)},
+                     {"contact_depth_m", worst_pose.depth},
+                     {"mu", robust.worst_case.u(1)},
+                     {"cone_widening_rad", robust.worst_case.u(2)}};
+  cert.choice = {{"p_LO_across_m", robust.design(0)}, {"p_LO_axis_m", robust.design(1)}};
+  cert.uncertainty = {{"tilt_rad", {box.lower(0), box.upper(0)}},
+                      {"mu", {box.lower(1), box.upper(1)}},
+                      {"cone_widening_rad", {0, theta_u}}};
+  std::ostringstream nominal_text;
+  nominal_text << "O at the centre of the zone for the nominal contact alone (tilt "
+               << chosen.nominal_u(0) << " rad, mu " << chosen.nominal_u(1)
+               << ", no widening): p_LO = (" << chosen.nominal_design(0) << ", "
+               << chosen.nominal_design(1) << ") m";
+  cert.nominal_choice = nominal_text.str();
+  cert.nominal_margin = nominal_margin;
+  cert.rounds = robust.rounds;
+  cert.converged = robust.converged;
+  cert.recheck_samples = robust.recheck_samples;
+  cert.recheck_min = robust.recheck_min;
+  cert.recheck_violations = robust.recheck_min < robust.margin ? 1 : 0;
+  cert.assumptions = {
+      "quasi-static two-point contact with Coulomb cones; the reaction may be any force in "
+      "the cones, so the guarantee holds for any push",
+      "the mouth edge's cone is widened by the orientation uncertainty, the wall's is not",
+      "a dense re-check and a global search, not a proof: see docs/planning.md"};
+  if (s.dimension == 3) {
+    cert.assumptions.push_back(
+        "3D: the margin is that of the diametral section in the plane of tilt (exact for a "
+        "cylinder), with O on the axis so that any tilt direction is covered");
+  }
+  if (!cert.guaranteed) {
+    std::ostringstream why;
+    why << "no reference point keeps the two-point zone for every contact: the best worst-case "
+           "margin is "
+        << robust.margin * 1e3 << " mm, at a contact " << worst_pose.depth * 1e3
+        << " mm deep (tilt " << robust.worst_case.u(0)
+        << " rad), where mu D = " << a.mu_high * 2 * R * 1e3 << " mm allows wedging";
+    PlanResult result = NotPlanned(PlanStatus::kInfeasible, kName, why.str());
+    result.certificate = cert;
+    return result;
+  }
+
+  control::Plan plan = StartPlan(task, kName);
+  control::Phase approach;
+  approach.name = "approach";
+  // The lowest corner kApproachClearance above the mouth, over the slot's centre line.
+  approach.spec.position.start = s.Point(0, kApproachClearance + r * std::sin(tilt));
+  approach.spec.orientation.R_WL_start = s.Tilt(tilt);
+  approach.guards = {
+      ForceGuard(-s.up, kUnexpectedContact, 0.01, "failure", control::FailureReason::kMissed),
+      TimeoutGuard(kApproachTime, "descend")};
+
+  // Descend: pushed along −up, free (zero force) across so that a chamfer or the mouth can
+  // centre it, the tilt held; on into the bore.
+  control::Phase descend;
+  descend.name = "descend";
+  descend.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
+  descend.position_relative = true;
+  descend.orientation_from_current = true;
+  descend.spec.force.start = -kPress * s.up;
+  descend.gains = PressGains(plan);
+  const double start_height = kApproachClearance + r * std::sin(tilt);  // bottom centre
+  descend.guards = {DisplacementGuard(-s.up, start_height + kEntryDepth, "two_point"),
+                    TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};
+
+  // Two-point: zero moment about the robust O, zero lateral force, push along −up.
+  control::Phase two_point;
+  two_point.name = "two_point";
+  two_point.spec.reference_point.kind = control::ReferencePointRule::Kind::kObjectFixed;
+  two_point.spec.reference_point.p_LO0 =
+      s.PegPoint(Eigen::Vector2d(robust.design(0), robust.design(1)));
+  two_point.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
+  two_point.spec.sigma_tau = s.SigmaTau(0, 0, 1);
+  two_point.orientation_from_current = true;
+  two_point.spec.force.start = -kInsertPush * s.up;
+  control::ControllerGains press = PressGains(plan);
+  press.moment_ki = 0;
+  two_point.gains = press;
+  two_point.guards = {
+      DisplacementGuard(-s.up, std::max(success_depth - kEntryDepth, 0.0) + 1e-4, "success"),
+      TimeoutGuard(kTwoPointTimeout, "failure", control::FailureReason::kWedged)};
+  two_point.certificate = CertificateJson(cert);
+  plan.phases = {approach, descend, two_point};
+
+  PlanResult result;
+  result.status = PlanStatus::kPlanned;
+  result.strategy = std::string(kName);
+  result.certificate = cert;
+  std::ostringstream summary;
+  summary << "Two-point contact: enter " << (tilt > 0 ? "tilted by " : "upright")
+          << (tilt > 0 ? std::to_string(tilt * 180 / M_PI) + " deg" : std::string())
+          << ", then push down with zero lateral force and zero moment about O = ("
+          << robust.design(0) * 1e3 << ", " << robust.design(1) * 1e3
+          << ") mm in the peg frame. Every two-point contact the uncertainty allows (tilt up to "
+          << box.upper(0) << " rad, contacts from " << worst_pose.depth * 1e3
+          << " mm deep) turns the peg upright about O with a margin of at least "
+          << robust.margin * 1e3 << " mm of lever per newton of reaction; the nominal choice of O "
+          << "would keep " << nominal_margin * 1e3 << " mm.";
+  result.summary = summary.str();
+  result.plan = std::move(plan);
+  return result;
+}
+
+}  // namespace finemotion::planner::detail
