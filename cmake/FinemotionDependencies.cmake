@@ -28,6 +28,12 @@ endif()
 if(FINEMOTION_BUILD_TESTS)
   find_package(GTest 1.12 REQUIRED CONFIG)
   find_package(tinyxml2 REQUIRED CONFIG)
+  # Python's jsonschema is the independent validator of the published schemas
+  # (tests/tools/validate_json_schema.py). scripts/setup.sh installs Debian's
+  # python3-jsonschema, which only Debian's interpreter sees: prefer it to a python3 found
+  # earlier in PATH (pyenv, a venv) that may lack the module.
+  find_program(FINEMOTION_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(FINEMOTION_PYTHON3 NAMES python3 REQUIRED)
 endif()
 if(FINEMOTION_BUILD_BENCH)
   find_package(benchmark 1.7 REQUIRED CONFIG)

@@ -16,6 +16,7 @@ finemotion_add_library(control
     plan.cc
     plan_executor.cc
     plan_file.cc
+    plan_schema.cc
     robot_dynamics.cc
     robot_loader.cc
     robot_model.cc

@@ -17,6 +17,7 @@ packages=(
   libbenchmark-dev                 # bench/
   liburdfdom-dev                   # URDF robot models (control/urdf_loader.cc)
   liborocos-kdl-dev                # tests, bench: robot dynamics cross-check and baseline
+  python3-jsonschema               # tests: an independent validator of the published schemas
 )
 
 missing=()

@@ -32,3 +32,11 @@ finemotion_add_test(control_plan_contact_names_test
 finemotion_add_test(control_plan_executor_test
   SOURCES plan_executor_test.cc
   DEPS finemotion::control)
+
+# The published plan schema against Python's jsonschema (tests/tools/validate_json_schema.py,
+# an independent validator) and against the plan reader.
+finemotion_add_test(control_plan_schema_test
+  SOURCES plan_schema_test.cc
+  DEPS finemotion::control)
+target_compile_definitions(control_plan_schema_test PRIVATE
+  FINEMOTION_PYTHON3="${FINEMOTION_PYTHON3}")
