@@ -1,7 +1,8 @@
 # The command logic lives in a library so that tests can drive it in-process; main.cc is
 # the only file that includes CLI11 (it costs seconds to compile).
 finemotion_add_library(cli
-  SOURCES contact_command.cc pose_option.cc robot_command.cc simulate_command.cc zones_command.cc
+  SOURCES contact_command.cc pose_option.cc robot_command.cc schema_command.cc simulate_command.cc
+          zones_command.cc
   PUBLIC_DEPS finemotion::planner finemotion::sim finemotion::contact finemotion::control
               finemotion::io)
 

@@ -11,6 +11,7 @@
 #include "cli/contact_command.h"
 #include "cli/exit_codes.h"
 #include "cli/robot_command.h"
+#include "cli/schema_command.h"
 #include "cli/simulate_command.h"
 #include "cli/zones_command.h"
 #include "io/atomic_file.h"
@@ -249,6 +250,41 @@ CLI::App* AddSimulate(CLI::App& app, cli::SimulateOptions& options) {
   return simulate;
 }
 
+constexpr const char* kSchemaFooter = R"(
+What a schema is for: a JSON Schema (draft 2020-12) states what a file of a format may hold
+(every key, its type and unit, the required ones, kinds and their own keys, signs and
+ranges), so that a program in any language can check a file before it reads one, and an
+editor can complete and check keys as they are typed. The plan schema is the contract of
+the plan file for robot drivers (docs/plan-file.md "Schema"). It cannot say everything:
+rotations orthonormal, axes of unit length, guards naming phases that exist, the planar
+rules; finemotion's own reader (simulate and the other commands) checks those too.
+
+Examples:
+  finemotion schema plan
+  finemotion schema plan -o plan.schema.json
+  python3 -m jsonschema -i data/plans/stacking.json plan.schema.json
+  check-jsonschema --schemafile plan.schema.json data/plans/*.json
+Output files are written atomically: on any error no file is created or changed.
+Exit codes: 0 done; 2 bad input or usage (one line says why); 3 internal error.)";
+
+CLI::App* AddSchema(CLI::App& app, cli::SchemaOptions& options) {
+  CLI::App* schema = app.add_subcommand(
+      "schema",
+      "Print the JSON Schema of a finemotion file format, to validate files with any JSON "
+      "Schema validator.");
+  std::string names_help = "the schema to print";
+  for (const cli::SchemaEntry& entry : cli::Schemas()) {
+    names_help += "; " + std::string(entry.name) + ": " + std::string(entry.about);
+  }
+  // Not ->required(): RunSchema's message for a missing NAME lists the names.
+  schema->add_option("NAME", options.name, names_help)->type_name(cli::SchemaNames());
+  schema
+      ->add_option("-o,--output", options.output_path, "write the schema to FILE instead of stdout")
+      ->type_name("FILE");
+  schema->footer(kSchemaFooter);
+  return schema;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -268,6 +304,8 @@ int main(int argc, char** argv) {
   const CLI::App* robot = AddRobot(app, robot_options);
   cli::SimulateOptions simulate_options;
   const CLI::App* simulate = AddSimulate(app, simulate_options);
+  cli::SchemaOptions schema_options;
+  const CLI::App* schema = AddSchema(app, schema_options);
 
   try {
     app.parse(argc, argv);
@@ -275,6 +313,7 @@ int main(int argc, char** argv) {
     if (contact->parsed()) return cli::RunContact(contact_options, std::cout);
     if (robot->parsed()) return cli::RunRobot(robot_options, std::cout);
     if (simulate->parsed()) return cli::RunSimulate(simulate_options, std::cout);
+    if (schema->parsed()) return cli::RunSchema(schema_options, std::cout);
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as "errors" with exit code 0.
     if (e.get_exit_code() == 0) return app.exit(e);
@@ -283,6 +322,7 @@ int main(int argc, char** argv) {
                   : contact->parsed()  ? "contact "
                   : robot->parsed()    ? "robot "
                   : simulate->parsed() ? "simulate "
+                  : schema->parsed()   ? "schema "
                                        : "")
               << "--help')\n";
     return cli::kExitBadInput;
