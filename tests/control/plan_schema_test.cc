@@ -539,14 +539,18 @@ TEST_F(PlanSchema, JsonLevelRulesAreRejectedByReaderAndValidator) {
   const std::string force = "\"force_n\": 20";
   ASSERT_NE(text.find(force), std::string::npos);
   overflow.replace(text.find(force), force.size(), "\"force_n\": 1e999");
-  for (const std::string* bad : {&duplicate, &overflow}) {
+  std::string huge = text;  // a whole number beyond a double's range
+  huge.replace(text.find(force), force.size(), "\"force_n\": 1" + std::string(400, '0'));
+  for (const std::string* bad : {&duplicate, &overflow, &huge}) {
     EXPECT_THROW(ParsePlan(*bad, "bad.json"), io::InputError);
   }
-  const Validation v = Validate(
-      schema_, {Instance("duplicate.json", duplicate), Instance("overflow.json", overflow)});
+  const Validation v =
+      Validate(schema_, {Instance("duplicate.json", duplicate), Instance("overflow.json", overflow),
+                         Instance("huge.json", huge)});
   EXPECT_EQ(v.exit_code, 1) << v.out;
   EXPECT_THAT(v.out, HasSubstr("duplicate.json: invalid: not a JSON file: duplicate key"));
   EXPECT_THAT(v.out, HasSubstr("overflow.json: invalid: not a JSON file: number 1e999"));
+  EXPECT_THAT(v.out, HasSubstr("huge.json: invalid: not a JSON file: number 1000"));
 }
 
 // What the schema's description leaves to the reader: each of these passes the schema and

@@ -10,9 +10,9 @@ published schemas (tests/control/plan_schema_test.cc) run it as a subprocess, so
 schemas are checked by Python's jsonschema (Debian's python3-jsonschema), not by our code.
 
 Files are read as strictly as finemotion's readers read them: a key given twice in one
-object, NaN, Infinity, or a number that overflows to infinity (1e999) makes the file
-invalid. JSON Schema cannot say these (its data model has no duplicate keys and no
-infinities), so they are checked here, at the JSON level.
+object, NaN, Infinity, or a number that overflows to infinity (1e999, or a whole number of
+400 digits) makes the file invalid. JSON Schema cannot say these (its data model has no
+duplicate keys and no infinities), so they are checked here, at the JSON level.
 """
 
 import json
@@ -42,6 +42,15 @@ def _finite_float(text):
     return value
 
 
+def _finite_int(text):
+    value = int(text)
+    try:
+        float(value)  # a whole number beyond a double's range is read as infinity in C++
+    except OverflowError:
+        raise StrictJsonError(f"number {text[:20]}... is not finite") from None
+    return value
+
+
 def _no_constant(name):
     raise StrictJsonError(f"{name} is not JSON")
 
@@ -49,7 +58,7 @@ def _no_constant(name):
 def load_strict(path):
     with open(path, encoding="utf-8") as f:
         return json.load(f, object_pairs_hook=_no_duplicates, parse_float=_finite_float,
-                         parse_constant=_no_constant)
+                         parse_int=_finite_int, parse_constant=_no_constant)
 
 
 def first_error(validator, instance):
