@@ -34,9 +34,12 @@ endif()
 if(FINEMOTION_BUILD_TESTS)
   find_package(GTest 1.12 REQUIRED CONFIG)
   find_package(tinyxml2 REQUIRED CONFIG)
-  # An independent JSON Schema validator for our schemas (tests/io/validate_json_schema.py):
-  # python3 with python3-jsonschema and python3-yaml.
-  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter)
+  # Python's jsonschema is the independent validator of the published schemas
+  # (tests/tools/validate_json_schema.py). scripts/setup.sh installs Debian's
+  # python3-jsonschema, which only Debian's interpreter sees: prefer it to a python3 found
+  # earlier in PATH (pyenv, a venv) that may lack the module.
+  find_program(FINEMOTION_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(FINEMOTION_PYTHON3 NAMES python3 REQUIRED)
 endif()
 if(FINEMOTION_BUILD_BENCH)
   find_package(benchmark 1.7 REQUIRED CONFIG)

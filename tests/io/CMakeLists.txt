@@ -9,7 +9,7 @@ finemotion_add_test(io_task_schema_test
   SOURCES task_schema_test.cc
   DEPS finemotion::io)
 target_compile_definitions(io_task_schema_test PRIVATE
-  FINEMOTION_PYTHON3="${Python3_EXECUTABLE}")
+  FINEMOTION_PYTHON3="${FINEMOTION_PYTHON3}")
 
 # Output helpers: number formatting, JSON, CSV, SVG, atomic writes.
 finemotion_add_test(io_output_test

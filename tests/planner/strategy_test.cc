@@ -1,0 +1,203 @@
+// The strategy planner's conformance suite: every strategy on every shipped task either
+// plans or says why not; every plan is valid (the strict reader accepts what was written),
+// passes the published JSON Schema (Python's jsonschema, an independent validator), has
+// guards that all lead somewhere, and runs in the simulator without a fault; the plan auto
+// chooses succeeds at zero offset. Certificates hold under an independent dense sampling
+// (pseudo-random, not the planner's Halton points), and the robust choice is at least as
+// good in the worst case as the nominal one.
+
+#include "planner/strategy.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "control/plan_file.h"
+#include "control/plan_schema.h"
+#include "io/task_loader.h"
+#include "planner/plan_report.h"
+#include "planner/two_point_margin.h"
+#include "sim/rollout.h"
+#include "tests/support/sample_scale.h"
+
+namespace finemotion::planner {
+namespace {
+
+const std::filesystem::path kSourceDir = FINEMOTION_SOURCE_DIR;
+
+std::vector<std::filesystem::path> ShippedTasks() {
+  std::vector<std::filesystem::path> tasks;
+  for (const auto& entry : std::filesystem::directory_iterator(kSourceDir / "data/tasks")) {
+    if (entry.path().extension() == ".yaml") tasks.push_back(entry.path());
+  }
+  std::sort(tasks.begin(), tasks.end());
+  return tasks;
+}
+
+// Python's jsonschema on the plan schema and the files; true iff all are valid.
+bool SchemaValid(const std::vector<std::filesystem::path>& files, std::string& output) {
+  const std::filesystem::path folder =
+      std::filesystem::path(::testing::TempDir()) / ("strategy_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  std::ofstream(folder / "plan.schema.json") << control::PlanJsonSchema();
+  std::string command = std::string("'") + FINEMOTION_PYTHON3 + "' '" +
+                        (kSourceDir / "tests/tools/validate_json_schema.py").string() + "' '" +
+                        (folder / "plan.schema.json").string() + "'";
+  for (const auto& f : files) command += " '" + f.string() + "'";
+  command += " 2>&1";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return false;
+  char buffer[4096];
+  std::size_t count = 0;
+  while ((count = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, count);
+  const int status = ::pclose(pipe);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+TEST(Strategies, EveryStrategyOnEveryTaskPlansOrSaysWhy) {
+  const std::filesystem::path folder = std::filesystem::path(::testing::TempDir()) /
+                                       ("strategy_plans_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  std::vector<std::filesystem::path> written;
+  int planned = 0;
+  for (const auto& path : ShippedTasks()) {
+    const io::Task task = io::LoadTask(path);
+    std::vector<std::string> names = {"auto"};
+    for (const StrategyInfo& s : Strategies()) names.emplace_back(s.name);
+    for (const std::string& name : names) {
+      PlanOptions options;
+      options.strategy = name;
+      const PlanResult result = PlanTask(task, options);
+      SCOPED_TRACE(path.filename().string() + " / " + name);
+      if (result.status != PlanStatus::kPlanned) {
+        EXPECT_FALSE(result.reason.empty());  // never silent
+        continue;
+      }
+      ++planned;
+      EXPECT_FALSE(result.summary.empty());
+      ASSERT_TRUE(result.certificate.has_value());
+      if (result.certificate->kind != "none" && result.certificate->kind != "coverage") {
+        EXPECT_TRUE(result.certificate->guaranteed);
+        EXPECT_GT(result.certificate->margin, 0);
+        EXPECT_EQ(result.certificate->recheck_violations, 0);
+      }
+      // The strict reader accepts the written plan (every guard names a phase or a terminal,
+      // every key has its unit), and it fits the task.
+      const std::string text = PlanFileJson(result);
+      const control::Plan again = control::ParsePlan(text, "written plan");
+      EXPECT_NO_THROW(control::ValidatePlanForTask(again, task));
+      EXPECT_EQ(control::WritePlanJson(again), text);  // a round trip changes nothing
+      const std::filesystem::path file =
+          folder / (path.stem().string() + "." + result.strategy + ".json");
+      std::ofstream(file) << text;
+      written.push_back(file);
+    }
+  }
+  EXPECT_GE(planned, 15);
+  std::string output;
+  EXPECT_TRUE(SchemaValid(written, output)) << output;
+}
+
+TEST(Strategies, AutoPlansSucceedAtZeroOffsetAndOthersRunWithoutFault) {
+  for (const auto& path : ShippedTasks()) {
+    const io::Task task = io::LoadTask(path);
+    std::vector<std::string> names = {"auto"};
+#ifndef FINEMOTION_SANITIZED_BUILD
+    for (const StrategyInfo& s : Strategies()) names.emplace_back(s.name);
+#endif
+    for (const std::string& name : names) {
+      PlanOptions options;
+      options.strategy = name;
+      const PlanResult result = PlanTask(task, options);
+      if (result.status != PlanStatus::kPlanned) continue;
+      SCOPED_TRACE(path.filename().string() + " / " + result.strategy);
+      const sim::RolloutResult rollout = sim::RunRollout(task, result.plan, {});
+      EXPECT_NE(rollout.reason, control::FailureReason::kUnstable);
+      if (name == "auto") {
+        EXPECT_TRUE(rollout.success) << control::ToString(rollout.reason);
+      }
+    }
+  }
+}
+
+TEST(Strategies, TwoPointCertificateHoldsUnderIndependentSamplingAndBeatsNominal) {
+  const io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_two_point.yaml");
+  const PlanResult result = PlanTask(task, {});
+  ASSERT_EQ(result.status, PlanStatus::kPlanned) << result.reason;
+  ASSERT_EQ(result.strategy, "two_point");
+  const Certificate& cert = *result.certificate;
+  EXPECT_GT(cert.margin, 0);
+  ASSERT_TRUE(cert.nominal_margin.has_value());
+  EXPECT_LT(*cert.nominal_margin, cert.margin);  // the robust O is better in the worst case
+  // Re-check with pseudo-random samples over the certificate's own box.
+  std::map<std::string, std::pair<double, double>> box(cert.uncertainty.begin(),
+                                                       cert.uncertainty.end());
+  std::map<std::string, double> choice(cert.choice.begin(), cert.choice.end());
+  const Eigen::Vector2d p_LO(choice.at("p_LO_across_m"), choice.at("p_LO_axis_m"));
+  std::mt19937_64 rng(7);
+  auto draw = [&](const std::string& name) {
+    const auto [lo, hi] = box.at(name);
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const double r = task.peg.radius, R = task.hole->radius;
+  double smallest = INFINITY;
+  for (int k = 0; k < test_support::Samples(20000); ++k) {
+    const PlanarTwoPointPose pose = CalcPlanarTwoPointPoseAtTilt(r, R, draw("tilt_rad"));
+    const double m = PlanarTwoPointMargin(pose, draw("mu"), draw("cone_widening_rad"), p_LO);
+    smallest = std::min(smallest, m);
+    ASSERT_GE(m, cert.margin - 1e-12) << "sample " << k;
+  }
+  EXPECT_LT(smallest - cert.margin, 0.05 * cert.margin);  // and the margin is tight
+  // The phase that uses O carries it.
+  const control::Phase& phase =
+      result.plan.phases.at(control::PhaseIndex(result.plan, "two_point"));
+  EXPECT_NEAR(phase.spec.reference_point.p_LO0.y(), p_LO.y(), 1e-15);
+  EXPECT_FALSE(phase.certificate.empty());
+}
+
+TEST(Strategies, SearchBeyondEveryZoneIsInfeasibleWithoutSearch) {
+  // The planar example with a position uncertainty of 8 mm: the tip may land on the top
+  // surface, which only a search can handle.
+  std::ifstream in(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "position: 0.1 mm", to = "position: 8 mm";
+  ASSERT_NE(yaml.find(from), std::string::npos);
+  yaml.replace(yaml.find(from), from.size(), to);
+  const io::Task task = io::ParseTask(yaml, "far.yaml");
+  PlanOptions options;
+  options.allow_search = false;
+  const PlanResult none = PlanTask(task, options);
+  EXPECT_EQ(none.status, PlanStatus::kInfeasible);
+  EXPECT_NE(none.reason.find("search is disabled"), std::string::npos) << none.reason;
+  options.allow_search = true;
+  const PlanResult search = PlanTask(task, options);
+  EXPECT_EQ(search.status, PlanStatus::kPlanned) << search.reason;
+  EXPECT_EQ(search.strategy, "spiral_search");
+}
+
+TEST(Strategies, WrongKindOfTaskIsInvalidAndUnknownNamesThrow) {
+  const io::Task stacking = io::LoadTask(kSourceDir / "data/tasks/stacking.yaml");
+  PlanOptions options;
+  options.strategy = "one_point";
+  EXPECT_EQ(PlanTask(stacking, options).status, PlanStatus::kInvalidTask);
+  options.strategy = "nonsense";
+  EXPECT_THROW(PlanTask(stacking, options), std::invalid_argument);
+}
+
+TEST(Strategies, SameTaskSameBytes) {
+  const io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_two_point.yaml");
+  EXPECT_EQ(PlanFileJson(PlanTask(task, {})), PlanFileJson(PlanTask(task, {})));
+}
+
+}  // namespace
+}  // namespace finemotion::planner
