@@ -15,7 +15,8 @@ namespace {
 constexpr std::array kSchemas = {
     SchemaEntry{"plan", "plan files (finemotion.plan/1, docs/plan-file.md)",
                 &control::PlanJsonSchema},
-    SchemaEntry{"task", "task files (finemotion: 1, docs/task-file.md), as JSON", &io::TaskJsonSchema},
+    SchemaEntry{"task", "task files (finemotion: 1, docs/task-file.md), as JSON",
+                &io::TaskJsonSchema},
 };
 
 }  // namespace

@@ -6,7 +6,13 @@ if(FINEMOTION_WERROR)
 endif()
 if(FINEMOTION_SANITIZE)
   # -fno-sanitize-recover makes UBSan findings fail the test instead of only printing.
+  # -O1: ASan's recommended level, and Eigen at -O0 is an order of magnitude slower, which
+  # would dominate CI; it keeps every check (and its own flags come after the build type's).
   set(_fm_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12 with ASan at -O1 reports -Wmaybe-uninitialized inside libstdc++'s own headers
+  # (std::function in std::regex): false positives, so that warning is off here only; the
+  # Release build keeps it, warning-free.
+  target_compile_options(finemotion_compile_options INTERFACE -O1 -Wno-maybe-uninitialized)
   target_compile_options(finemotion_compile_options INTERFACE ${_fm_san})
   target_link_options(finemotion_compile_options INTERFACE ${_fm_san})
   # Statistical tests take a tenth of their samples here (tests/support/sample_scale.h).

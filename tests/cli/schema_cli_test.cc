@@ -9,6 +9,7 @@
 #include <string>
 
 #include "control/plan_schema.h"
+#include "io/task_schema.h"
 #include "tests/cli/cli_fixture.h"
 
 namespace {
@@ -36,6 +37,13 @@ TEST_F(SchemaCli, PlanPrintsThePlanSchema) {
   const CliResult r = Run("schema plan");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, finemotion::control::PlanJsonSchema());
+  EXPECT_EQ(r.err, "");
+}
+
+TEST_F(SchemaCli, TaskPrintsTheTaskSchema) {
+  const CliResult r = Run("schema task");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, finemotion::io::TaskJsonSchema());
   EXPECT_EQ(r.err, "");
 }
 
