@@ -12,7 +12,9 @@ if(FINEMOTION_SANITIZE)
   # GCC 12 with ASan at -O1 reports -Wmaybe-uninitialized inside libstdc++'s own headers
   # (std::function in std::regex): false positives, so that warning is off here only; the
   # Release build keeps it, warning-free.
-  target_compile_options(finemotion_compile_options INTERFACE -O1 -Wno-maybe-uninitialized)
+  # -g1: line tables and function names, all a sanitizer's stack trace needs; full debug
+  # information of Eigen-heavy code costs more to emit and link than the code itself.
+  target_compile_options(finemotion_compile_options INTERFACE -O1 -g1 -Wno-maybe-uninitialized)
   target_compile_options(finemotion_compile_options INTERFACE ${_fm_san})
   target_link_options(finemotion_compile_options INTERFACE ${_fm_san})
   # Statistical tests take a tenth of their samples here (tests/support/sample_scale.h).

@@ -24,13 +24,7 @@ constexpr double kDropDepth = 0.0005;  // m: a drop this deep means the tip foun
 constexpr int kMaxSpiralPhases = 2000;
 
 control::Phase Approach(const Section& s, const std::string& next) {
-  control::Phase approach;
-  approach.name = "approach";
-  approach.spec.position.start = s.Point(0, kApproachHeight);
-  approach.guards = {
-      ForceGuard(-s.up, kUnexpectedContact, 0.01, "failure", control::FailureReason::kMissed),
-      TimeoutGuard(kApproachTime, next)};
-  return approach;
+  return ApproachPhase(s, Eigen::Vector2d(0, kApproachHeight), 0, next);
 }
 
 control::Phase Insert(const Section& s, const control::Plan& plan, double distance) {
@@ -147,13 +141,7 @@ PlanResult PlanSpiralSearch(const io::Task& task, const PlanOptions& /*options*/
   const double extent = a.position_uncertainty + capture;
   control::Plan plan = StartPlan(task, kName);
 
-  control::Phase descend;
-  descend.name = "descend";
-  descend.spec.sigma_f = s.SigmaF(1, 0, 1);
-  descend.position_relative = true;
-  descend.orientation_from_current = true;
-  descend.spec.force.start = -kPress * s.up;
-  descend.gains = PressGains(plan);
+  control::Phase descend = PressPhase("descend", s.SigmaF(1, 0, 1), -kPress * s.up, plan);
   descend.guards = {DisplacementGuard(-s.up, kApproachHeight + kDropDepth, "insert"),
                     ForceGuard(-s.up, 6 * kTouch, 0.02, "spiral_0"),
                     TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};

@@ -41,12 +41,8 @@ PlanResult PlanDirect(const io::Task& task, const PlanOptions& /*options*/) {
   const Section s = SectionOf(task);
   control::Plan plan = StartPlan(task, kName);
 
-  control::Phase approach;
-  approach.name = "approach";
-  approach.spec.position.start = s.Point(0, kApproachClearance + 0.003);
-  approach.guards = {
-      ForceGuard(-s.up, kUnexpectedContact, 0.01, "failure", control::FailureReason::kMissed),
-      TimeoutGuard(kApproachTime, "descend")};
+  const control::Phase approach =
+      ApproachPhase(s, Eigen::Vector2d(0, kApproachClearance + 0.003), 0, "descend");
 
   control::Phase descend;
   descend.name = "descend";

@@ -57,22 +57,11 @@ PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options) {
   // which starts at K (a = −R), kApproachClearance above the mouth.
   const Eigen::Vector2d corner(-R + 0.5 * a.one_point.window, kApproachClearance);
   const Eigen::Vector2d bottom = corner + r * Eigen::Vector2d(c, sn);
-  control::Phase approach;
-  approach.name = "approach";
-  approach.spec.position.start = s.Point(bottom.x(), bottom.y());
-  approach.spec.orientation.R_WL_start = s.Tilt(theta0);
-  approach.guards = {
-      ForceGuard(-s.up, kUnexpectedContact, 0.01, "failure", control::FailureReason::kMissed),
-      TimeoutGuard(kApproachTime, "descend")};
+  const control::Phase approach = ApproachPhase(s, bottom, theta0, "descend");
 
   // Descend: force-controlled along −up, held stiffly elsewhere, until C lands (missed: on
   // the top surface) or the side meets K (the force turns toward −across).
-  control::Phase descend;
-  descend.name = "descend";
-  descend.spec.sigma_f = s.SigmaF(1, 0, 1);
-  descend.position_relative = true;
-  descend.orientation_from_current = true;
-  descend.spec.force.start = -kPress * s.up;
+  control::Phase descend = PressPhase("descend", s.SigmaF(1, 0, 1), -kPress * s.up, plan);
   control::ControllerGains stiff = PressGains(plan);
   stiff.kp_position = stiff.kp_orientation = kPivotGainKp;
   stiff.kv_position = stiff.kv_orientation = kPivotGainKv;

@@ -117,4 +117,28 @@ control::ControllerGains PressGains(const control::Plan& plan) {
   return gains;
 }
 
+control::Phase ApproachPhase(const Section& s, const Eigen::Vector2d& bottom, double tilt,
+                             const std::string& next) {
+  control::Phase approach;
+  approach.name = "approach";
+  approach.spec.position.start = s.Point(bottom.x(), bottom.y());
+  approach.spec.orientation.R_WL_start = s.Tilt(tilt);
+  approach.guards = {
+      ForceGuard(-s.up, kUnexpectedContact, 0.01, "failure", control::FailureReason::kMissed),
+      TimeoutGuard(kApproachTime, next)};
+  return approach;
+}
+
+control::Phase PressPhase(std::string name, const Eigen::Vector3d& sigma_f,
+                          const Eigen::Vector3d& force, const control::Plan& plan) {
+  control::Phase phase;
+  phase.name = std::move(name);
+  phase.spec.sigma_f = sigma_f;
+  phase.position_relative = true;
+  phase.orientation_from_current = true;
+  phase.spec.force.start = force;
+  phase.gains = PressGains(plan);
+  return phase;
+}
+
 }  // namespace finemotion::planner

@@ -10,6 +10,7 @@
 
 #include "control/plan.h"
 #include "io/task.h"
+#include "planner/section.h"
 
 namespace finemotion::planner {
 
@@ -48,6 +49,17 @@ control::Guard TimeoutGuard(double after, std::string next,
 
 // A rotation about z by `angle` (rad): the planar tilt, counter-clockwise positive.
 Eigen::Matrix3d RotationZ(double angle);
+
+// The approach: the peg's bottom centre to (a, h) in section coordinates (planner/section.h)
+// at tilt `tilt`, held for kApproachTime, then `next`; an unexpected contact on the way is a
+// miss.
+control::Phase ApproachPhase(const Section& s, const Eigen::Vector2d& bottom, double tilt,
+                             const std::string& next);
+
+// A phase that presses with `force` (N, in W) along the force-controlled directions of
+// `sigma_f`, holding the rest of the pose where the phase began (PressGains).
+control::Phase PressPhase(std::string name, const Eigen::Vector3d& sigma_f,
+                          const Eigen::Vector3d& force, const control::Plan& plan);
 
 // Gains of a phase that presses with a force set-point: no integral action (the set-point is
 // met through the contact's stiffness, and an integrator winds up against a stiff wall) and

@@ -63,13 +63,9 @@ PlanResult PlanStacking(const io::Task& task, const PlanOptions& options) {
   const Eigen::Vector3d up = Up(task);
   control::Plan plan = StartPlan(task, kName);
 
-  control::Phase descend;
-  descend.name = "descend";
-  descend.spec.sigma_f = task.dimension == 2 ? Eigen::Vector3d(1, 0, 1) : Eigen::Vector3d(1, 1, 0);
-  descend.position_relative = true;
-  descend.orientation_from_current = true;
-  descend.spec.force.start = -kPress * up;
-  descend.gains = PressGains(plan);
+  const Eigen::Vector3d sigma_f =
+      task.dimension == 2 ? Eigen::Vector3d(1, 0, 1) : Eigen::Vector3d(1, 1, 0);
+  control::Phase descend = PressPhase("descend", sigma_f, -kPress * up, plan);
   descend.guards = {ForceGuard(-up, 6 * kTouch, 0.02, "comply"),
                     TimeoutGuard(5.0, "failure", control::FailureReason::kMissed)};
 

@@ -158,24 +158,14 @@ PlanResult PlanTwoPoint(const io::Task& task, const PlanOptions& options) {
   }
 
   control::Plan plan = StartPlan(task, kName);
-  control::Phase approach;
-  approach.name = "approach";
   // The lowest corner kApproachClearance above the mouth, over the slot's centre line.
-  approach.spec.position.start = s.Point(0, kApproachClearance + r * std::sin(tilt));
-  approach.spec.orientation.R_WL_start = s.Tilt(tilt);
-  approach.guards = {
-      ForceGuard(-s.up, kUnexpectedContact, 0.01, "failure", control::FailureReason::kMissed),
-      TimeoutGuard(kApproachTime, "descend")};
+  const control::Phase approach = ApproachPhase(
+      s, Eigen::Vector2d(0, kApproachClearance + r * std::sin(tilt)), tilt, "descend");
 
   // Descend: pushed along −up, free (zero force) across so that a chamfer or the mouth can
   // centre it, the tilt held; on into the bore.
-  control::Phase descend;
-  descend.name = "descend";
-  descend.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
-  descend.position_relative = true;
-  descend.orientation_from_current = true;
-  descend.spec.force.start = -kPress * s.up;
-  descend.gains = PressGains(plan);
+  control::Phase descend =
+      PressPhase("descend", s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0), -kPress * s.up, plan);
   const double start_height = kApproachClearance + r * std::sin(tilt);  // bottom centre
   descend.guards = {DisplacementGuard(-s.up, start_height + kEntryDepth, "two_point"),
                     TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};
