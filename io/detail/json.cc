@@ -19,7 +19,8 @@ void DemandFinite(const Json& node) {
 
 Json JsonNumber(double value) {
   FM_DEMAND(std::isfinite(value), "non-finite number in a JSON document");
-  return Json(value);
+  // −0 (e.g. the x of −ŷ) prints as "-0.0"; the same number, written as people expect it.
+  return Json(value == 0 ? 0.0 : value);
 }
 
 std::string DumpJson(const Json& document) {

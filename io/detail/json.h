@@ -10,7 +10,7 @@ namespace finemotion::io::detail {
 // Keys keep insertion order, so documents read in the order they were built.
 using Json = nlohmann::ordered_json;
 
-// A JSON number; demands a finite value (no NaN ever reaches an output).
+// A JSON number; demands a finite value (no NaN ever reaches an output); −0 is written 0.
 Json JsonNumber(double value);
 
 // Pretty-printed with two-space indentation and a final newline; demands that no number in
