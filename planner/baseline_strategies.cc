@@ -13,12 +13,13 @@
 namespace finemotion::planner::detail {
 namespace {
 
-constexpr double kApproachHeight = kApproachClearance + 0.003;  // m, bottom above the mouth
-constexpr double kDescendSpeed = 0.005;                         // m/s
-constexpr double kJamForce = 5.0;       // N: position control pressing this hard is stuck
-constexpr double kCompliantKp = 50;     // 1/s²: an RCC-like soft spring (7 rad/s)
-constexpr double kCompliantKv = 14;     // 1/s: about critical damping of kCompliantKp
-constexpr double kSpiralSpeed = 0.002;  // m/s along the spiral
+constexpr double kApproachHeight = kUprightApproachHeight;
+constexpr double kDescendSpeed = 0.005;      // m/s
+constexpr double kJamForce = 5.0;            // N: position control pressing this hard is stuck
+constexpr double kCompliantKp = 50;          // 1/s²: an RCC-like soft spring (7 rad/s)
+constexpr double kSpringOvertravel = 0.002;  // m
+constexpr double kCompliantKv = 14;          // 1/s: about critical damping of kCompliantKp
+constexpr double kSpiralSpeed = 0.002;       // m/s along the spiral
 constexpr double kSpiralStep = std::numbers::pi / 6;  // rad of spiral per segment (phase)
 constexpr double kDropDepth = 0.0005;  // m: a drop this deep means the tip found the hole
 constexpr int kMaxSpiralPhases = 2000;
@@ -107,8 +108,8 @@ PlanResult PlanPassiveCompliance(const io::Task& task, const PlanOptions& /*opti
   comply.spec.position.kind = control::VectorTrajectory::Kind::kLinear;
   comply.spec.position.velocity = -kDescendSpeed * s.up;
   const double distance = kApproachHeight + plan.success.depth;
-  // The spring's rest point runs 2 mm past the success depth, so it keeps pressing there.
-  comply.spec.position.duration = (distance + 0.002) / kDescendSpeed;
+  // The spring's rest point runs past the success depth, so it keeps pressing there.
+  comply.spec.position.duration = (distance + kSpringOvertravel) / kDescendSpeed;
   comply.position_relative = true;
   comply.orientation_from_current = true;
   control::ControllerGains soft = plan.controller.gains;

@@ -17,6 +17,7 @@ namespace finemotion::planner::detail {
 namespace {
 
 constexpr double kDescendSpeed = 0.005;  // m/s under position control, to the mouth
+constexpr double kPastMouth = 0.001;     // m: the position-controlled descent ends this deep
 constexpr double kInsertDamping = 400;   // 1/s, of moments too: the insertion is all force
 
 }  // namespace
@@ -42,7 +43,7 @@ PlanResult PlanDirect(const io::Task& task, const PlanOptions& /*options*/) {
   control::Plan plan = StartPlan(task, kName);
 
   const control::Phase approach =
-      ApproachPhase(s, Eigen::Vector2d(0, kApproachClearance + 0.003), 0, "descend");
+      ApproachPhase(s, Eigen::Vector2d(0, kUprightApproachHeight), 0, "descend");
 
   control::Phase descend;
   descend.name = "descend";
@@ -51,9 +52,9 @@ PlanResult PlanDirect(const io::Task& task, const PlanOptions& /*options*/) {
   descend.spec.position.duration = INFINITY;
   descend.position_relative = true;
   descend.orientation_from_current = true;
-  const double to_mouth = kApproachClearance + 0.003;
+  const double to_mouth = kUprightApproachHeight;
   descend.guards = {ForceGuard(-s.up, 6 * kTouch, 0.01, "insert"),
-                    DisplacementGuard(-s.up, to_mouth + 0.001, "insert"),
+                    DisplacementGuard(-s.up, to_mouth + kPastMouth, "insert"),
                     TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};
 
   control::Phase insert;

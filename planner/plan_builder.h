@@ -17,14 +17,17 @@ namespace finemotion::planner {
 // The motion constants every strategy shares. They are the values the hand-written plans of
 // data/plans/ were tuned with in the simulator on 0.2 kg pegs.
 inline constexpr double kApproachClearance = 0.002;  // m: lowest point above the mouth
-inline constexpr double kApproachTime = 1.0;         // s: to settle at the approach pose
-inline constexpr double kUnexpectedContact = 1.0;    // N: a contact while approaching
-inline constexpr double kTouch = 0.05;               // N: a contact recognised while pressing
-inline constexpr double kTouchDwell = 0.002;         // s
-inline constexpr double kPress = 0.5;                // N: the push while seeking contact
-inline constexpr double kInsertPush = 1.0;           // N: the push while inserting
-inline constexpr double kDescendTimeout = 3.0;       // s
-inline constexpr double kInsertTimeout = 4.0;        // s
+// m: an upright peg's bottom above the mouth before a position-controlled descent (more than
+// kApproachClearance: a descent under position control needs room to reach its speed).
+inline constexpr double kUprightApproachHeight = 0.005;
+inline constexpr double kApproachTime = 1.0;       // s: to settle at the approach pose
+inline constexpr double kUnexpectedContact = 1.0;  // N: a contact while approaching
+inline constexpr double kTouch = 0.05;             // N: a contact recognised while pressing
+inline constexpr double kTouchDwell = 0.002;       // s
+inline constexpr double kPress = 0.5;              // N: the push while seeking contact
+inline constexpr double kInsertPush = 1.0;         // N: the push while inserting
+inline constexpr double kDescendTimeout = 3.0;     // s
+inline constexpr double kInsertTimeout = 4.0;      // s
 
 // A plan with the task's digest, success criteria, limits and controller settings, the
 // strategy's name, and no phases yet.

@@ -97,7 +97,8 @@ PlanResult PlanStacking(const io::Task& task, const PlanOptions& options) {
 
   // The robust O over the face (in 2D the face is the segment [−r, r]: y fixed at 0).
   const double across_y = task.dimension == 3 ? r : 0.0;
-  SearchBox design{Eigen::Vector2d(-r, -across_y), Eigen::Vector2d(r, across_y)};
+  SearchBox design{Eigen::Vector2d(-r, across_y > 0 ? -across_y : 0.0),  // never −0
+                   Eigen::Vector2d(r, across_y)};
   const double psi_high = task.dimension == 3 ? 2 * std::numbers::pi : std::numbers::pi;
   SearchBox uncertainty{Eigen::Vector3d(0, 0, task.friction.low),
                         Eigen::Vector3d(psi_high, theta_u, task.friction.high)};
@@ -165,7 +166,7 @@ PlanResult PlanStacking(const io::Task& task, const PlanOptions& options) {
   std::ostringstream summary;
   summary << "Stacking: move down under force control until the face touches, then press with "
           << kComplyPush << " N and keep zero moment about two in-plane axes through O = ("
-          << robust.design(0) * 1e3 << ", " << robust.design(1) * 1e3
+          << robust.design(0) * 1e3 + 0.0 << ", " << robust.design(1) * 1e3 + 0.0
           << ") mm on the face (its centroid by symmetry), so that the first contact's reaction "
              "turns the face flush. Worst case over a tilt up to "
           << theta_u * 180 / std::numbers::pi << " deg in any direction and mu up to "

@@ -15,8 +15,8 @@ PlanResult PlanStacking(const io::Task& task, const PlanOptions& options);
 // One-point entry (PHYSICS.md §6): tilt, land the lowest corner in the mouth, pivot about
 // the mouth edge K with O := K, insert. planner/one_point_strategy.cc
 PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options);
-// Two-point contact (paper Fig. 4): enter with a small tilt, and in two-point contact keep
-// zero moment about an O chosen robustly inside the zone Z_cw, pushing down.
+// Two-point contact (paper Fig. 4): enter upright, and in two-point contact keep zero
+// moment about an O on the axis chosen robustly inside the zone Z_cw, pushing down.
 // planner/two_point_strategy.cc
 PlanResult PlanTwoPoint(const io::Task& task, const PlanOptions& options);
 // Direct entry, with or without a chamfer's guidance: a guarded, compliant insertion.

@@ -1,16 +1,14 @@
-// Two-point contact (paper §4.2, Fig. 4; PHYSICS.md §6): enter with a small tilt toward a
-// known side; once the peg is in the bore, keep zero moment about a reference point O and
-// push down with zero lateral force. In two-point contact every reaction in the friction
-// cones turns the peg upright about O iff O lies in the zone Z_cw, whatever the push
-// (planner/two_point_margin.h). O is fixed in the peg and chosen by the robust max–min of
-// planner/robust_max_min.h to keep the widest margin over the two-point contacts the task's
-// uncertainty can produce: tilt up to the commanded tilt plus θ_u (the shallowest contact,
-// where the zone is narrowest), friction over its range, the cone at the mouth edge widened
-// by up to θ_u.
-//
-// In 3D the tilt's direction is unknown: the peg enters upright, O stays on its axis (the
-// design box has zero width across), and the margin is that of the diametral section in
-// the plane of tilt, where the planar analysis is exact for a cylinder.
+// Two-point contact (paper §4.2, Fig. 4; PHYSICS.md §6): enter upright; once the peg is in
+// the bore, keep zero moment about a reference point O and push down with zero lateral
+// force. In two-point contact every reaction in the friction cones turns the peg upright
+// about O iff O lies in the zone Z_cw, whatever the push (planner/two_point_margin.h). O is
+// fixed on the peg's axis (off it, a one-point contact before the two-point one could turn
+// the peg the wrong way, and the tilt's side is unknown) and chosen by the robust max–min
+// of planner/robust_max_min.h to keep the widest margin over the two-point contacts the
+// uncertainty can produce: tilt up to θ_u (the shallowest contact, where the zone is
+// narrowest), friction over its range, the cone at the mouth edge widened by up to θ_u. The
+// margin is that of the plane of tilt (in 3D the diametral section, where the planar
+// analysis is exact for a cylinder's moments about the tilt axis).
 
 #include <cmath>
 #include <sstream>
@@ -49,7 +47,7 @@ TwoPointProblem MakeProblem(const io::Task& task, double tilt_high, double nomin
   p.nominal_u = Eigen::Vector3d(std::clamp(nominal_tilt, tilt_low, tilt_high),
                                 0.5 * (a.mu_low + a.mu_high), 0);
   const double across = on_axis ? 0.0 : r;
-  p.design.lower = Eigen::Vector2d(-across, 0);
+  p.design.lower = Eigen::Vector2d(across > 0 ? -across : 0.0, 0);  // never −0
   p.design.upper = Eigen::Vector2d(across, task.peg.length);
   p.margin = [r, R](const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
     const PlanarTwoPointPose pose = CalcPlanarTwoPointPoseAtTilt(r, R, u(0));
@@ -90,18 +88,18 @@ PlanResult PlanTwoPoint(const io::Task& task, const PlanOptions& options) {
   const EntryAnalysis a = AnalyzeEntry(task);
   const Section s = SectionOf(task);
   const double r = a.peg_radius, R = a.hole_radius, theta_u = a.orientation_uncertainty;
-  // In 2D, a tilt of θ_u toward −across makes the side of the two-point contact known (the
-  // true tilt is then in [0, 2 θ_u]); in 3D the peg enters upright (see above).
-  const double tilt = s.dimension == 2 ? theta_u : 0.0;
+  // The peg enters upright: with O on its axis the side the contact takes does not matter,
+  // and the worst-case margin only falls as the largest tilt grows, so no commanded tilt is
+  // the best one; the largest tilt is then θ_u.
   const double success_depth = task.success.depth;
-  if (tilt + theta_u <= 0) {
+  if (theta_u <= 0) {
     // No tilt at all: the peg cannot meet two-point contact; a direct insertion is the plan.
     return NotPlanned(PlanStatus::kInfeasible, kName,
                       "with no orientation uncertainty and no tilt there is no two-point "
                       "contact to plan for: use direct");
   }
   const TwoPointChoice chosen =
-      ChooseTwoPointPoint(task, tilt + theta_u, tilt, /*on_axis=*/true, options.robust);
+      ChooseTwoPointPoint(task, theta_u, 0.0, /*on_axis=*/true, options.robust);
   const RobustResult& robust = chosen.robust;
   const double nominal_margin = chosen.nominal_margin;
   const SearchBox& box = chosen.uncertainty;
@@ -158,16 +156,15 @@ PlanResult PlanTwoPoint(const io::Task& task, const PlanOptions& options) {
   }
 
   control::Plan plan = StartPlan(task, kName);
-  // The lowest corner kApproachClearance above the mouth, over the slot's centre line.
-  const control::Phase approach = ApproachPhase(
-      s, Eigen::Vector2d(0, kApproachClearance + r * std::sin(tilt)), tilt, "descend");
+  // The bottom kApproachClearance above the mouth, on the nominal axis.
+  const control::Phase approach =
+      ApproachPhase(s, Eigen::Vector2d(0, kApproachClearance), 0, "descend");
 
   // Descend: pushed along −up, free (zero force) across so that a chamfer or the mouth can
-  // centre it, the tilt held; on into the bore.
+  // centre it, upright; on into the bore.
   control::Phase descend =
       PressPhase("descend", s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0), -kPress * s.up, plan);
-  const double start_height = kApproachClearance + r * std::sin(tilt);  // bottom centre
-  descend.guards = {DisplacementGuard(-s.up, start_height + kEntryDepth, "two_point"),
+  descend.guards = {DisplacementGuard(-s.up, kApproachClearance + kEntryDepth, "two_point"),
                     TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};
 
   // Two-point: zero moment about the robust O, zero lateral force, push along −up.
@@ -194,9 +191,8 @@ PlanResult PlanTwoPoint(const io::Task& task, const PlanOptions& options) {
   result.strategy = std::string(kName);
   result.certificate = cert;
   std::ostringstream summary;
-  summary << "Two-point contact: enter " << (tilt > 0 ? "tilted by " : "upright")
-          << (tilt > 0 ? std::to_string(tilt * 180 / M_PI) + " deg" : std::string())
-          << ", then push down with zero lateral force and zero moment about O = ("
+  summary << "Two-point contact: enter upright, then push down with zero lateral force and zero "
+             "moment about O = ("
           << robust.design(0) * 1e3 << ", " << robust.design(1) * 1e3
           << ") mm in the peg frame. Every two-point contact the uncertainty allows (tilt up to "
           << box.upper(0) << " rad, contacts from " << worst_pose.depth * 1e3

@@ -1,9 +1,9 @@
 # Planar peg-in-hole beyond the one-point zone: a 20 mm peg into a 20.1 mm slot (50 um radial
 # clearance) whose mouth has a 1 mm chamfer, with 0.5 mm of position uncertainty — more than
-# twice the one-point entry zone (about 0.19 mm for mu = 0.2 and 0.2 deg orientation
+# three times the one-point entry zone (about 0.13 mm for mu = 0.15 and 0.5 deg orientation
 # uncertainty). The chamfer brings the tip into the bore; what remains is two-point contact
-# (the paper's Fig. 4). Tilted by at most 0.4 deg, the peg meets it at least 14 mm deep,
-# well past mu D (about 4 mm), so a reference point O inside the two-point zone can turn the
+# (the paper's Fig. 4). Tilted by at most 0.5 deg, the peg meets it at least 11 mm deep,
+# past mu D (at most 4 mm), so a reference point O inside the two-point zone can turn the
 # peg upright for every contact reaction.
 #
 # What `finemotion plan data/tasks/planar_two_point.yaml` should conclude: strategy
@@ -35,4 +35,4 @@ contact:
 
 uncertainty:
   position: 0.5 mm
-  orientation: 0.2 deg
+  orientation: 0.5 deg
