@@ -28,22 +28,6 @@ control::Phase Approach(const Section& s, const std::string& next) {
   return ApproachPhase(s, Eigen::Vector2d(0, kApproachHeight), 0, next);
 }
 
-control::Phase Insert(const Section& s, const control::Plan& plan, double distance) {
-  control::Phase insert;
-  insert.name = "insert";
-  insert.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
-  insert.spec.sigma_tau = s.SigmaTau(0, 0, 1);
-  insert.orientation_from_current = true;
-  insert.spec.force.start = -kInsertPush * s.up;
-  control::ControllerGains press = PressGains(plan);
-  press.moment_ki = 0;
-  press.kvf_moment = 400;
-  insert.gains = press;
-  insert.guards = {DisplacementGuard(-s.up, distance, "success"),
-                   TimeoutGuard(kInsertTimeout, "failure", control::FailureReason::kJammed)};
-  return insert;
-}
-
 PlanResult Planned(std::string_view name, control::Plan plan, Certificate cert,
                    std::string summary) {
   PlanResult result;
@@ -198,7 +182,7 @@ PlanResult PlanSpiralSearch(const io::Task& task, const PlanOptions& /*options*/
   }
   plan.phases = {Approach(s, "descend"), descend};
   for (control::Phase& p : spiral) plan.phases.push_back(std::move(p));
-  plan.phases.push_back(Insert(s, plan, plan.success.depth));
+  plan.phases.push_back(CompliantInsertPhase(s, plan, plan.success.depth, kInsertTimeout));
   // The search must fit the plan's time limit with the approach and the insertion.
   const double needed = total_time + kApproachTime + kDescendTimeout + kInsertTimeout;
   if (needed > plan.limits.time) plan.limits.time = needed;

@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kDescendSpeed = 0.005;  // m/s under position control, to the mouth
 constexpr double kPastMouth = 0.001;     // m: the position-controlled descent ends this deep
-constexpr double kInsertDamping = 400;   // 1/s, of moments too: the insertion is all force
 
 }  // namespace
 
@@ -57,18 +56,9 @@ PlanResult PlanDirect(const io::Task& task, const PlanOptions& /*options*/) {
                     DisplacementGuard(-s.up, to_mouth + kPastMouth, "insert"),
                     TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};
 
-  control::Phase insert;
-  insert.name = "insert";
-  insert.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
-  insert.spec.sigma_tau = s.SigmaTau(0, 0, 1);
-  insert.orientation_from_current = true;
-  insert.spec.force.start = -kInsertPush * s.up;
-  control::ControllerGains press = PressGains(plan);
-  press.moment_ki = 0;
-  press.kvf_moment = kInsertDamping;
-  insert.gains = press;
-  insert.guards = {DisplacementGuard(-s.up, plan.success.depth, "success"),
-                   TimeoutGuard(kInsertTimeout + 2, "failure", control::FailureReason::kJammed)};
+  // Longer than the other insertions: a chamfer-guided entry may slide down its face first.
+  const control::Phase insert =
+      CompliantInsertPhase(s, plan, plan.success.depth, kInsertTimeout + 2);
   plan.phases = {approach, descend, insert};
 
   Certificate cert;

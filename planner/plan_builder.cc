@@ -141,4 +141,21 @@ control::Phase PressPhase(std::string name, const Eigen::Vector3d& sigma_f,
   return phase;
 }
 
+control::Phase CompliantInsertPhase(const Section& s, const control::Plan& plan, double distance,
+                                    double timeout) {
+  control::Phase insert;
+  insert.name = "insert";
+  insert.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
+  insert.spec.sigma_tau = s.SigmaTau(0, 0, 1);
+  insert.orientation_from_current = true;
+  insert.spec.force.start = -kInsertPush * s.up;
+  control::ControllerGains press = PressGains(plan);
+  press.moment_ki = 0;
+  press.kvf_moment = kPressDamping;
+  insert.gains = press;
+  insert.guards = {DisplacementGuard(-s.up, distance, "success"),
+                   TimeoutGuard(timeout, "failure", control::FailureReason::kJammed)};
+  return insert;
+}
+
 }  // namespace finemotion::planner

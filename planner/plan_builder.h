@@ -64,6 +64,12 @@ control::Phase ApproachPhase(const Section& s, const Eigen::Vector2d& bottom, do
 control::Phase PressPhase(std::string name, const Eigen::Vector3d& sigma_f,
                           const Eigen::Vector3d& force, const control::Plan& plan);
 
+// The compliant insertion: zero lateral force and zero moment about the bottom centre, a
+// push of kInsertPush along −up, force and moment directions damped; success after
+// `distance` along −up, jammed after `timeout`.
+control::Phase CompliantInsertPhase(const Section& s, const control::Plan& plan, double distance,
+                                    double timeout);
+
 // Gains of a phase that presses with a force set-point: no integral action (the set-point is
 // met through the contact's stiffness, and an integrator winds up against a stiff wall) and
 // strong damping of the force-controlled directions (eq. 14's F*_s), which the contact's

@@ -139,11 +139,7 @@ PlanResult PlanStacking(const io::Task& task, const PlanOptions& options) {
                       {"mu", {task.friction.low, task.friction.high}}};
   cert.nominal_choice = "O at the centroid of the contact face (the paper's choice)";
   cert.nominal_margin = std::min(centroid.value, centroid_dense.value);
-  cert.rounds = robust.rounds;
-  cert.converged = robust.converged;
-  cert.recheck_samples = robust.recheck_samples;
-  cert.recheck_min = robust.recheck_min;
-  cert.recheck_violations = robust.recheck_min < robust.margin ? 1 : 0;
+  RecordSearch(robust, cert);
   cert.assumptions = {
       "the first contact is the face's rim point lowest under the tilt",
       "quasi-static, with any reaction in the circumscribed friction cone at that point",

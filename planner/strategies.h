@@ -46,6 +46,9 @@ struct TwoPointChoice {
 TwoPointChoice ChooseTwoPointPoint(const io::Task& task, double tilt_high, double nominal_tilt,
                                    bool on_axis, const RobustOptions& options);
 
+// The margin of a robust choice and how it was established (rounds, re-check) into `cert`.
+void RecordSearch(const RobustResult& robust, Certificate& cert);
+
 // A result with status kInvalidTask or kInfeasible and its reason.
 PlanResult NotPlanned(PlanStatus status, std::string_view strategy, std::string reason);
 

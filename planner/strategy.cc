@@ -82,6 +82,16 @@ std::span<const StrategyInfo> Strategies() {
 
 namespace detail {
 
+void RecordSearch(const RobustResult& robust, Certificate& cert) {
+  cert.margin = robust.margin;
+  cert.guaranteed = robust.margin > 0;
+  cert.rounds = robust.rounds;
+  cert.converged = robust.converged;
+  cert.recheck_samples = robust.recheck_samples;
+  cert.recheck_min = robust.recheck_min;
+  cert.recheck_violations = robust.recheck_min < robust.margin ? 1 : 0;
+}
+
 PlanResult NotPlanned(PlanStatus status, std::string_view strategy, std::string reason) {
   PlanResult result;
   result.status = status;

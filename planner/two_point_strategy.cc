@@ -128,11 +128,7 @@ PlanResult PlanTwoPoint(const io::Task& task, const PlanOptions& options) {
                << chosen.nominal_design(1) << ") m";
   cert.nominal_choice = nominal_text.str();
   cert.nominal_margin = nominal_margin;
-  cert.rounds = robust.rounds;
-  cert.converged = robust.converged;
-  cert.recheck_samples = robust.recheck_samples;
-  cert.recheck_min = robust.recheck_min;
-  cert.recheck_violations = robust.recheck_min < robust.margin ? 1 : 0;
+  RecordSearch(robust, cert);
   cert.assumptions = {
       "quasi-static two-point contact with Coulomb cones; the reaction may be any force in "
       "the cones, so the guarantee holds for any push",
