@@ -12,6 +12,8 @@ finemotion_add_library(planner
     stacking_strategy.cc
     strategy.cc
     two_point_strategy.cc
+    spatial_margin.cc
+    spatial_two_point.cc
     two_point_margin.cc
     whitney.cc
     zone_map.cc

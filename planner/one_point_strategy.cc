@@ -108,8 +108,8 @@ PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options) {
     tilt_high =
         std::min(tilt_high, CalcTwoPointContactAtDepth(r, R, kBeyondWedging * wedging_depth).tilt);
   }
-  const TwoPointChoice insert_point =
-      ChooseTwoPointPoint(task, tilt_high, residual, /*on_axis=*/true, options.robust);
+  const TwoPointChoice insert_point = ChooseTwoPointPoint(
+      task, tilt_high, residual, /*on_axis=*/true, kBeyondWedging * wedging_depth, options.robust);
   const bool robust_insert = insert_point.robust.margin > 0;
   control::Phase insert;
   insert.name = "insert";

@@ -2,6 +2,10 @@
 // The strategies behind PlanTask (planner/strategy.h), one function each. Internal to
 // planner/: users call PlanTask with a strategy name.
 
+#include <functional>
+#include <string>
+#include <vector>
+
 #include "planner/strategy.h"
 
 namespace finemotion::planner::detail {
@@ -35,16 +39,27 @@ PlanResult PlanSpiralSearch(const io::Task& task, const PlanOptions& options);
 // nominal_tilt alone) with its worst case over the same box.
 struct TwoPointChoice {
   RobustResult robust;
-  Eigen::VectorXd nominal_design;
+  Eigen::VectorXd nominal_design;  // (across, along the axis) in the peg frame, m
   double nominal_margin = 0;
-  SearchBox uncertainty;  // (tilt rad, mu, widening rad)
+  // Planar and cylinder: (tilt rad, mu, widening rad), in the plane of tilt. Box in a square
+  // hole (3D): (tilt rad, azimuth rad, mu, widening rad, yaw rad, slack), the contacts of
+  // planner/spatial_two_point.h.
+  SearchBox uncertainty;
+  std::vector<std::string> uncertainty_names;  // the certificate's keys, with units
   Eigen::VectorXd nominal_u;
+  std::function<double(const Eigen::VectorXd& u)> contact_depth;  // m, the bottom centre's
+  bool spatial = false;  // the 3D contacts rather than the plane of tilt
 };
 // `on_axis`: O stays on the peg's axis, for a contact whose side is not known (a 3D tilt in
 // any direction, or a planar tilt of either sign); otherwise the contact is that of
-// planner/two_point_margin.h (tilted toward −across) and O may move across.
+// planner/two_point_margin.h (tilted toward −across) and O may move across. A box peg in a
+// square hole (3D) is always on the axis and covers every tilt direction with the 3D jam
+// contacts (planner/spatial_two_point.h): its section is exact only when tilted about a side.
+// `min_depth` (m): the box's 3D contacts shallower than this are left out (the one-point
+// insertion leaves out those that can wedge for any O; the section does so through
+// tilt_high).
 TwoPointChoice ChooseTwoPointPoint(const io::Task& task, double tilt_high, double nominal_tilt,
-                                   bool on_axis, const RobustOptions& options);
+                                   bool on_axis, double min_depth, const RobustOptions& options);
 
 // The margin of a robust choice and how it was established (rounds, re-check) into `cert`.
 void RecordSearch(const RobustResult& robust, Certificate& cert);

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@
 #include "control/plan_schema.h"
 #include "io/task_loader.h"
 #include "planner/plan_report.h"
+#include "planner/spatial_two_point.h"
 #include "planner/two_point_margin.h"
 #include "sim/rollout.h"
 #include "tests/support/sample_scale.h"
@@ -163,6 +165,60 @@ TEST(Strategies, TwoPointCertificateHoldsUnderIndependentSamplingAndBeatsNominal
       result.plan.phases.at(control::PhaseIndex(result.plan, "two_point"));
   EXPECT_NEAR(phase.spec.reference_point.p_LO0.y(), p_LO.y(), 1e-15);
   EXPECT_FALSE(phase.certificate.empty());
+}
+
+// The 3D box: the certificate covers every tilt direction, yaw and slack (the contacts of
+// planner/spatial_two_point.h, whose geometry spatial_two_point_test checks against an
+// independent construction), holds under pseudo-random sampling of its own box, beats the
+// nominal O chosen in the plane of tilt, and the plan inserts with the hole tilted along a
+// diagonal and yawed.
+TEST(Strategies, BoxTwoPointCertificateCoversEveryTiltDirection) {
+  const io::Task task = io::LoadTask(kSourceDir / "data/tasks/box_peg_in_hole.yaml");
+  PlanOptions options;
+  options.strategy = "two_point";
+  const PlanResult result = PlanTask(task, options);
+  ASSERT_EQ(result.status, PlanStatus::kPlanned) << result.reason;
+  const Certificate& cert = *result.certificate;
+  EXPECT_GT(cert.margin, 0);
+  ASSERT_TRUE(cert.nominal_margin.has_value());
+  EXPECT_LT(*cert.nominal_margin, cert.margin);
+  std::map<std::string, std::pair<double, double>> box(cert.uncertainty.begin(),
+                                                       cert.uncertainty.end());
+  ASSERT_EQ(box.count("azimuth_rad"), 1u);
+  EXPECT_NEAR(box.at("azimuth_rad").second, std::numbers::pi / 4, 1e-15);
+  EXPECT_NEAR(box.at("yaw_rad").second, task.uncertainty.orientation, 1e-15);
+  std::map<std::string, double> choice(cert.choice.begin(), cert.choice.end());
+  const Eigen::Vector3d p_LO(choice.at("p_LO_across_m"), 0, choice.at("p_LO_axis_m"));
+  std::mt19937_64 rng(11);
+  auto draw = [&](const std::string& name) {
+    const auto [lo, hi] = box.at(name);
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const double a = task.peg.radius, R = task.hole->radius;
+  int counted = 0;
+  for (int k = 0; k < test_support::Samples(20000); ++k) {
+    const double tilt = draw("tilt_rad"), psi = draw("azimuth_rad"), yaw = draw("yaw_rad");
+    const SpatialTwoPointPose pose = CalcBoxTwoPointPose(a, R, tilt, psi, yaw, draw("slack"));
+    const double mu = draw("mu"), w = draw("cone_widening_rad");
+    if (pose.depth > task.success.depth) continue;  // after the phase has ended
+    ++counted;
+    ASSERT_GE(SpatialTwoPointMargin(pose, mu, w, p_LO), cert.margin - 1e-12) << "sample " << k;
+  }
+  EXPECT_GT(counted, test_support::Samples(20000) / 10);
+  // Hole tilted by up to θ_u in several directions (diagonals included) and yawed.
+  const double t = task.uncertainty.orientation;
+  for (const Eigen::Vector3d& rpy :
+       {Eigen::Vector3d(t, 0, 0), Eigen::Vector3d(t / std::sqrt(2), t / std::sqrt(2), t),
+        Eigen::Vector3d(-t / std::sqrt(2), t / std::sqrt(2), -t),
+        Eigen::Vector3d(0.3 * t, -0.95 * t, t)}) {
+    sim::RolloutOptions world;
+    world.X_NT.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                           Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                              .toRotationMatrix();
+    const sim::RolloutResult rollout = sim::RunRollout(task, result.plan, world);
+    EXPECT_TRUE(rollout.success) << rpy.transpose() << ": " << control::ToString(rollout.reason);
+  }
 }
 
 TEST(Strategies, SearchBeyondEveryZoneIsInfeasibleWithoutSearch) {
