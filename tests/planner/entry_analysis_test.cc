@@ -8,6 +8,9 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <tuple>
+
+#include "planner/robust_max_min.h"
 
 namespace finemotion::planner {
 namespace {
@@ -113,6 +116,33 @@ TEST(OnePointEntry, WithUncertaintyTiltsLessAndEvaluatesConservatively) {
   // Sticking at K for every true tilt: tan(theta0 + theta_u) <= mu (to rounding).
   EXPECT_LE(std::tan(e.tilt + theta_u), mu * (1 + 1e-15));
   EXPECT_LT(e.delta_max, CalcOnePointEntry(r, R, mu, 0.0).delta_max);
+}
+
+// The one-point tilt is a robust choice in closed form: the window W grows with the tilt and
+// sticking at K caps it, so the max–min over the commanded tilt θ0 of the zone distance
+// W(θ0 + e)/2 − δ, over tilt errors e ∈ [−θ_u, θ_u] and μ over its range, with sticking
+// (tan(θ0 + e) ≤ μ) required for every case, is reached at θ0 = φ_low − θ_u with the window
+// at φ_low − 2 θ_u. The semi-infinite solver of planner/robust_max_min.h, given only that
+// problem, finds the same tilt and zone. Its outer solve is local (COBYLA), so it starts
+// from a tilt that sticks, half the least friction angle.
+TEST(OnePointEntry, TiltIsTheRobustMaxMinOptimum) {
+  const double r = 0.01, R = 0.0102, delta = 0.0001;
+  for (const auto& [mu_low, mu_high, theta_u] :
+       {std::tuple{0.3, 0.3, 0.0}, std::tuple{0.2, 0.35, 0.01}, std::tuple{0.5, 0.6, 0.05}}) {
+    const MarginFunction f = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
+      const double tilt = x(0) + u(0);
+      // Losing the stick at K loses the strategy: a value below every feasible one.
+      if (std::tan(tilt) > u(1)) return -R;
+      return CalcOnePointWindow(r, R, std::max(tilt, 0.0)) / 2 - delta;
+    };
+    SearchBox design{Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0)};
+    SearchBox uncertainty{Eigen::Vector2d(-theta_u, mu_low), Eigen::Vector2d(theta_u, mu_high)};
+    const RobustResult robust = SolveRobustMaxMin(
+        f, design, uncertainty, Eigen::VectorXd::Constant(1, 0.5 * std::atan(mu_low)));
+    const OnePointEntry rule = CalcOnePointEntry(r, R, mu_low, theta_u);
+    EXPECT_NEAR(robust.design(0), rule.tilt, 1e-6) << mu_low << " " << theta_u;
+    EXPECT_NEAR(robust.margin, rule.delta_max - delta, 1e-8) << mu_low << " " << theta_u;
+  }
 }
 
 TEST(OnePointEntry, Limits) {
