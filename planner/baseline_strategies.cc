@@ -21,7 +21,6 @@ constexpr double kSpringOvertravel = 0.002;  // m
 constexpr double kCompliantKv = 14;          // 1/s: about critical damping of kCompliantKp
 constexpr double kSpiralSpeed = 0.002;       // m/s along the spiral
 constexpr double kSpiralStep = std::numbers::pi / 6;  // rad of spiral per segment (phase)
-constexpr double kDropDepth = 0.0005;  // m: a drop this deep means the tip found the hole
 constexpr int kMaxSpiralPhases = 2000;
 
 control::Phase Approach(const Section& s, const std::string& next) {

@@ -19,14 +19,90 @@ namespace {
 // The pivot stops this short of upright, as a fraction of the wedging onset tilt c/μ
 // (PHYSICS.md §8): well inside the range where a compliant push cannot wedge the peg.
 constexpr double kResidualOfWedgingTilt = 0.4;
-constexpr double kPivotTimeout = 2.0;   // s
-constexpr double kWedgedDwell = 0.1;    // s: two-point contact held this long in the pivot
-constexpr double kPivotGainKp = 10000;  // 1/s²: a stiff hold while lowering onto K
-constexpr double kPivotGainKv = 200;    // 1/s
+constexpr double kPivotTimeout = 2.0;  // s
+constexpr double kWedgedDwell = 0.1;   // s: two-point contact held this long in the pivot
 // The insertion's O is optimised over contacts at least this many times the wedging depth.
 constexpr double kBeyondWedging = 1.1;
 
 }  // namespace
+
+UprightStage PlanUprightStage(const io::Task& task, const EntryAnalysis& a, const Section& s,
+                              const control::Plan& plan, double tilt,
+                              const control::ReferencePointRule& pivot_point,
+                              const Eigen::Vector2d& contact_normal, const RobustOptions& options) {
+  const double r = a.peg_radius, R = a.hole_radius;
+  UprightStage stage;
+  // Pivot about the contact: O there, so the contact force exerts no moment about O and
+  // cannot oppose the turn; pushed onto the contact along its normal, so holding it needs no
+  // friction; a moment of push × r turning the peg upright (negative about `turn`).
+  control::Phase& pivot = stage.pivot;
+  pivot.name = "pivot";
+  pivot.spec.reference_point = pivot_point;
+  pivot.spec.sigma_f = s.SigmaF(0, 0, 1);
+  pivot.spec.sigma_tau = s.SigmaTau(0, 1, 1);
+  pivot.orientation_from_current = true;
+  pivot.spec.force.start = -kPress * s.Direction(contact_normal);
+  pivot.spec.moment.start = -kPress * r * s.turn;
+  control::ControllerGains press = PressGains(plan);
+  press.moment_ki = 0;
+  pivot.gains = press;
+  const double mu_high = a.mu_high > 0 ? a.mu_high : a.mu_low;
+  const double wedging_tilt =
+      mu_high > 0 ? a.clearance_ratio / mu_high : a.whitney.at_check_depth.tilt;
+  stage.residual = std::min(kResidualOfWedgingTilt * wedging_tilt, 0.5 * tilt);
+  pivot.guards = {
+      ContactStateGuard("two_point", kWedgedDwell, "failure", control::FailureReason::kWedged),
+      RotationGuard(s.turn, -(tilt - stage.residual), "insert"),
+      TimeoutGuard(kPivotTimeout, "failure", control::FailureReason::kTimeout)};
+
+  // Insert: zero moment, push along −up, O where the two-point zone is widest for the
+  // contacts the pivot can leave (tilt up to the residual plus θ_u, relative to the true
+  // hole; its sign is not known, so O stays on the axis). Contacts shallower than the wedging
+  // depth μ D are left out of that worst case: no O turns the peg there
+  // (planner/two_point_margin.h), so including them would only drag O toward the bottom.
+  // When even the rest has no positive margin, O is the bottom centre.
+  const double wedging_depth = 2 * mu_high * R;
+  stage.tilt_high = stage.residual + a.orientation_uncertainty;
+  if (wedging_depth > 0 && wedging_depth < task.success.depth) {
+    stage.tilt_high = std::min(
+        stage.tilt_high, CalcTwoPointContactAtDepth(r, R, kBeyondWedging * wedging_depth).tilt);
+  }
+  stage.insert_point =
+      ChooseTwoPointPoint(task, stage.tilt_high, stage.residual, /*on_axis=*/true, options);
+  stage.robust_insert = stage.insert_point.robust.margin > 0;
+  control::Phase& insert = stage.insert;
+  insert.name = "insert";
+  if (stage.robust_insert) {
+    const Eigen::VectorXd& o = stage.insert_point.robust.design;
+    insert.spec.reference_point.p_LO0 = s.PegPoint(Eigen::Vector2d(o(0), o(1)));
+  }
+  insert.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
+  insert.spec.sigma_tau = s.SigmaTau(0, 0, 1);
+  insert.position_relative = true;
+  insert.orientation_from_current = true;
+  insert.spec.force.start = -kInsertPush * s.up;
+  insert.gains = PressGains(plan);
+  insert.guards = {DisplacementGuard(-s.up, plan.success.depth, "success"),
+                   TimeoutGuard(kInsertTimeout, "failure", control::FailureReason::kJammed)};
+  return stage;
+}
+
+void RecordUprightStage(const UprightStage& stage, Certificate& cert) {
+  if (stage.robust_insert) {
+    const RobustResult& robust = stage.insert_point.robust;
+    cert.choice.emplace_back("insert_p_LO_across_m", robust.design(0));
+    cert.choice.emplace_back("insert_p_LO_axis_m", robust.design(1));
+    std::ostringstream note;
+    note << "the insertion's O keeps a two-point margin of at least " << robust.margin * 1e3
+         << " mm for contacts with tilt up to " << stage.tilt_high << " rad (deeper than "
+         << kBeyondWedging << " mu D); shallower two-point contacts can wedge for any O";
+    cert.assumptions.push_back(note.str());
+  } else {
+    cert.assumptions.push_back(
+        "the insertion's O is the bottom centre: no O has a positive two-point margin for the "
+        "contacts the pivot can leave");
+  }
+}
 
 PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options) {
   constexpr std::string_view kName = "one_point";
@@ -62,70 +138,23 @@ PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options) {
   // Descend: force-controlled along −up, held stiffly elsewhere, until C lands (missed: on
   // the top surface) or the side meets K (the force turns toward −across).
   control::Phase descend = PressPhase("descend", s.SigmaF(1, 0, 1), -kPress * s.up, plan);
-  control::ControllerGains stiff = PressGains(plan);
-  stiff.kp_position = stiff.kp_orientation = kPivotGainKp;
-  stiff.kv_position = stiff.kv_orientation = kPivotGainKv;
-  descend.gains = stiff;
+  descend.gains = StiffPressGains(plan);
   descend.guards = {
       ForceGuard(-s.up, kTouch, kTouchDwell, "failure", control::FailureReason::kMissed),
       ForceGuard(-s.across, 0.4 * kTouch, kTouchDwell, "pivot"),
       TimeoutGuard(kDescendTimeout, "failure", control::FailureReason::kMissed)};
 
-  // Pivot about K: O := K fixed in W, push toward K along the side's normal, a moment of
-  // push × r turning the peg upright (negative about `turn`).
+  // Pivot about K: O := K fixed in W, pushed toward K along the side's normal (c, sn); then
+  // the insertion with the robust on-axis O.
   const Eigen::Vector3d K = s.Point(-R, 0);
-  control::Phase pivot;
-  pivot.name = "pivot";
-  pivot.spec.reference_point.kind = control::ReferencePointRule::Kind::kWorldFixed;
-  pivot.spec.reference_point.p_WO0 = K;
-  pivot.spec.sigma_f = s.SigmaF(0, 0, 1);
-  pivot.spec.sigma_tau = s.SigmaTau(0, 1, 1);
-  pivot.spec.position.start = K;
-  pivot.orientation_from_current = true;
-  pivot.spec.force.start = -kPress * s.Direction(Eigen::Vector2d(c, sn));
-  pivot.spec.moment.start = -kPress * r * s.turn;
-  control::ControllerGains press = PressGains(plan);
-  press.moment_ki = 0;
-  pivot.gains = press;
-  const double mu_high = a.mu_high > 0 ? a.mu_high : a.mu_low;
-  const double wedging_tilt =
-      mu_high > 0 ? a.clearance_ratio / mu_high : a.whitney.at_check_depth.tilt;
-  const double residual = std::min(kResidualOfWedgingTilt * wedging_tilt, 0.5 * theta0);
-  pivot.guards = {
-      ContactStateGuard("two_point", kWedgedDwell, "failure", control::FailureReason::kWedged),
-      RotationGuard(s.turn, -(theta0 - residual), "insert"),
-      TimeoutGuard(kPivotTimeout, "failure", control::FailureReason::kTimeout)};
-
-  // Insert: zero moment, push along −up, O where the two-point zone is widest for the
-  // contacts the pivot can leave (tilt up to the residual plus θ_u, relative to the true
-  // hole; its sign is not known, so O stays on the axis). Contacts shallower than the wedging depth
-  // μ D are left out of that worst case: no O turns the peg there (planner/two_point_margin.h), so
-  // including them would only drag O toward the bottom. When even the rest has no positive margin,
-  // O is the bottom centre.
-  const double wedging_depth = 2 * mu_high * R;
-  double tilt_high = residual + a.orientation_uncertainty;
-  if (wedging_depth > 0 && wedging_depth < task.success.depth) {
-    tilt_high =
-        std::min(tilt_high, CalcTwoPointContactAtDepth(r, R, kBeyondWedging * wedging_depth).tilt);
-  }
-  const TwoPointChoice insert_point =
-      ChooseTwoPointPoint(task, tilt_high, residual, /*on_axis=*/true, options.robust);
-  const bool robust_insert = insert_point.robust.margin > 0;
-  control::Phase insert;
-  insert.name = "insert";
-  if (robust_insert) {
-    insert.spec.reference_point.p_LO0 =
-        s.PegPoint(Eigen::Vector2d(insert_point.robust.design(0), insert_point.robust.design(1)));
-  }
-  insert.spec.sigma_f = s.SigmaF(0, 0, s.dimension == 2 ? 1 : 0);
-  insert.spec.sigma_tau = s.SigmaTau(0, 0, 1);
-  insert.position_relative = true;
-  insert.orientation_from_current = true;
-  insert.spec.force.start = -kInsertPush * s.up;
-  insert.gains = PressGains(plan);
-  insert.guards = {DisplacementGuard(-s.up, plan.success.depth, "success"),
-                   TimeoutGuard(kInsertTimeout, "failure", control::FailureReason::kJammed)};
-  plan.phases = {approach, descend, pivot, insert};
+  control::ReferencePointRule at_K;
+  at_K.kind = control::ReferencePointRule::Kind::kWorldFixed;
+  at_K.p_WO0 = K;
+  UprightStage upright =
+      PlanUprightStage(task, a, s, plan, theta0, at_K, Eigen::Vector2d(c, sn), options.robust);
+  upright.pivot.spec.position.start = K;
+  plan.phases = {approach, descend, upright.pivot, upright.insert};
+  const double residual = upright.residual;
 
   Certificate cert;
   cert.kind = "zone_distance";
@@ -150,20 +179,7 @@ PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options) {
   cert.assumptions = {
       "the one-point window is a reconstruction (PHYSICS.md section 6): checked by simulation",
       "sticking at K uses the lowest friction of the range; tilt evaluated at phi - 2 theta_u"};
-  if (robust_insert) {
-    cert.choice.emplace_back("insert_p_LO_across_m", insert_point.robust.design(0));
-    cert.choice.emplace_back("insert_p_LO_axis_m", insert_point.robust.design(1));
-    std::ostringstream note;
-    note << "the insertion's O keeps a two-point margin of at least "
-         << insert_point.robust.margin * 1e3 << " mm for contacts with tilt up to " << tilt_high
-         << " rad (deeper than " << kBeyondWedging << " mu D); shallower "
-         << "two-point contacts can wedge for any O";
-    cert.assumptions.push_back(note.str());
-  } else {
-    cert.assumptions.push_back(
-        "the insertion's O is the bottom centre: no O has a positive two-point margin for the "
-        "contacts the pivot can leave");
-  }
+  RecordUprightStage(upright, cert);
   if (s.dimension == 3) {
     cert.assumptions.push_back(
         "3D: the analysis is exact in the plane of tilt (x-z); offsets across it are "

@@ -12,6 +12,8 @@ namespace {
 // plans of data/plans/ were tuned with in the simulator (docs/control.md, "Damping in
 // force-controlled directions").
 constexpr double kPressDamping = 400;
+constexpr double kStiffKp = 10000;  // 1/s²
+constexpr double kStiffKv = 200;    // 1/s: 2 √kStiffKp, critical damping
 
 control::Guard WithNext(control::Guard guard, std::string next, control::FailureReason reason) {
   FM_DEMAND((next == control::kFailureTarget) == (reason != control::FailureReason::kNone),
@@ -114,6 +116,13 @@ control::ControllerGains PressGains(const control::Plan& plan) {
   control::ControllerGains gains = plan.controller.gains;
   gains.force_ki = 0;
   gains.kvf_force = kPressDamping;
+  return gains;
+}
+
+control::ControllerGains StiffPressGains(const control::Plan& plan) {
+  control::ControllerGains gains = PressGains(plan);
+  gains.kp_position = gains.kp_orientation = kStiffKp;
+  gains.kv_position = gains.kv_orientation = kStiffKv;
   return gains;
 }
 

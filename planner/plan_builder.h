@@ -28,6 +28,9 @@ inline constexpr double kPress = 0.5;              // N: the push while seeking 
 inline constexpr double kInsertPush = 1.0;         // N: the push while inserting
 inline constexpr double kDescendTimeout = 3.0;     // s
 inline constexpr double kInsertTimeout = 4.0;      // s
+// m: a search's tip displaced this far along −up has dropped into the mouth (far more than
+// the contact's compliance and the sensor's noise move it on the top surface).
+inline constexpr double kDropDepth = 0.0005;
 
 // A plan with the task's digest, success criteria, limits and controller settings, the
 // strategy's name, and no phases yet.
@@ -75,5 +78,10 @@ control::Phase CompliantInsertPhase(const Section& s, const control::Plan& plan,
 // strong damping of the force-controlled directions (eq. 14's F*_s), which the contact's
 // impacts need; the plan's other gains kept.
 control::ControllerGains PressGains(const control::Plan& plan);
+
+// PressGains with a stiff, critically damped hold of the position- and orientation-controlled
+// directions (10⁴/s², 200/s: 2000 N/m on a 0.2 kg peg, so a contact force of 20 mN moves it by
+// 10 µm): for a phase whose geometry must not yield to the contact it seeks or rides on.
+control::ControllerGains StiffPressGains(const control::Plan& plan);
 
 }  // namespace finemotion::planner

@@ -2,6 +2,11 @@
 // The strategies behind PlanTask (planner/strategy.h), one function each. Internal to
 // planner/: users call PlanTask with a strategy name.
 
+#include <Eigen/Core>
+
+#include "control/plan.h"
+#include "planner/entry_analysis.h"
+#include "planner/section.h"
 #include "planner/strategy.h"
 
 namespace finemotion::planner::detail {
@@ -45,6 +50,31 @@ struct TwoPointChoice {
 // planner/two_point_margin.h (tilted toward −across) and O may move across.
 TwoPointChoice ChooseTwoPointPoint(const io::Task& task, double tilt_high, double nominal_tilt,
                                    bool on_axis, const RobustOptions& options);
+
+// The upright-and-insert stage of a tilted entry (one_point, tilted_peg;
+// planner/one_point_strategy.cc). The peg, tilted by `tilt`, rests on one contact: the mouth
+// edge K against its side, or its lowest corner on a chamfer face.
+// - pivot: O at `pivot_point` (the contact), a push of kPress onto the contact along
+//   `contact_normal` (section coordinates, the unit normal onto the peg) and a moment of
+//   push × r that uprights the peg; it ends within a residual tilt of upright (0.4 of the
+//   wedging onset tilt c/μ, at most tilt/2), with `wedged` on two-point contact held for
+//   0.1 s. The caller sets where the pivot's position-controlled directions are held.
+// - insert: zero moment about the robust on-axis O of ChooseTwoPointPoint (for the contacts
+//   the residual tilt plus θ_u can make, deeper than 1.1 μ D), 1 N down, to the success depth.
+struct UprightStage {
+  control::Phase pivot;   // "pivot", then "insert"
+  control::Phase insert;  // "insert", then "success"
+  double residual = 0;    // rad: the tilt the pivot leaves
+  double tilt_high = 0;   // rad: the largest tilt the insertion's O is chosen for
+  TwoPointChoice insert_point;
+  bool robust_insert = false;  // the insertion's O has a positive margin (else: bottom centre)
+};
+UprightStage PlanUprightStage(const io::Task& task, const EntryAnalysis& a, const Section& s,
+                              const control::Plan& plan, double tilt,
+                              const control::ReferencePointRule& pivot_point,
+                              const Eigen::Vector2d& contact_normal, const RobustOptions& options);
+// The insertion's O in `cert`: its choice and the assumption it rests on.
+void RecordUprightStage(const UprightStage& stage, Certificate& cert);
 
 // The margin of a robust choice and how it was established (rounds, re-check) into `cert`.
 void RecordSearch(const RobustResult& robust, Certificate& cert);
