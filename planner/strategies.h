@@ -32,6 +32,9 @@ PlanResult PlanDirect(const io::Task& task, const PlanOptions& options);
 PlanResult PlanPositionOnly(const io::Task& task, const PlanOptions& options);
 PlanResult PlanPassiveCompliance(const io::Task& task, const PlanOptions& options);
 PlanResult PlanSpiralSearch(const io::Task& task, const PlanOptions& options);
+// Tilt, slide the lowest corner along the top surface across the band of position
+// uncertainty until it drops into the mouth, then upright and insert as one_point does.
+PlanResult PlanTiltedPeg(const io::Task& task, const PlanOptions& options);
 
 // The robust reference point of a two-point phase (planner/two_point_strategy.cc): O in the
 // peg frame maximising the worst-case two-point margin over contacts with tilt in

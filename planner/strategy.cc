@@ -19,7 +19,7 @@ struct Entry {
 };
 
 // clang-format off
-constexpr std::array<Entry, 7> kStrategies = {{
+constexpr std::array<Entry, 8> kStrategies = {{
     {{"stacking", "guarded move, then zero moment about the face centroid (paper 4.1)", false},
      detail::PlanStacking},
     {{"direct", "guarded compliant insertion: the peg fits the mouth or a chamfer captures it",
@@ -34,6 +34,8 @@ constexpr std::array<Entry, 7> kStrategies = {{
       true}, detail::PlanPassiveCompliance},
     {{"spiral_search", "baseline: an Archimedean spiral under a constant push", true},
      detail::PlanSpiralSearch},
+    {{"tilted_peg", "baseline: tilt, slide the corner until it drops in, pivot upright, insert",
+      true}, detail::PlanTiltedPeg},
 }};
 // clang-format on
 

@@ -19,6 +19,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,16 @@ bool SchemaValid(const std::vector<std::filesystem::path>& files, std::string& o
   while ((count = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, count);
   const int status = ::pclose(pipe);
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+// data/tasks/planar_peg_in_hole.yaml with one line of it replaced.
+io::Task PlanarTaskWith(const std::string& from, const std::string& to) {
+  std::ifstream in(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = yaml.find(from);
+  if (at == std::string::npos) throw std::runtime_error("the planar task has no '" + from + "'");
+  yaml.replace(at, from.size(), to);
+  return io::ParseTask(yaml, "edited.yaml");
 }
 
 TEST(Strategies, EveryStrategyOnEveryTaskPlansOrSaysWhy) {
@@ -168,12 +179,7 @@ TEST(Strategies, TwoPointCertificateHoldsUnderIndependentSamplingAndBeatsNominal
 TEST(Strategies, SearchBeyondEveryZoneIsInfeasibleWithoutSearch) {
   // The planar example with a position uncertainty of 8 mm: the tip may land on the top
   // surface, which only a search can handle.
-  std::ifstream in(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
-  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string from = "position: 0.1 mm", to = "position: 8 mm";
-  ASSERT_NE(yaml.find(from), std::string::npos);
-  yaml.replace(yaml.find(from), from.size(), to);
-  const io::Task task = io::ParseTask(yaml, "far.yaml");
+  const io::Task task = PlanarTaskWith("position: 0.1 mm", "position: 8 mm");
   PlanOptions options;
   options.allow_search = false;
   const PlanResult none = PlanTask(task, options);
@@ -183,6 +189,74 @@ TEST(Strategies, SearchBeyondEveryZoneIsInfeasibleWithoutSearch) {
   const PlanResult search = PlanTask(task, options);
   EXPECT_EQ(search.status, PlanStatus::kPlanned) << search.reason;
   EXPECT_EQ(search.strategy, "spiral_search");
+}
+
+// The tilted-peg search on the planar task: the plan must find the hole wherever it is in
+// the band of position uncertainty, by the search (slide, drop, pivot), and must say missed
+// when the hole is beyond the band: the slide cannot reach it.
+TEST(Strategies, TiltedPegFindsThePlanarHoleAcrossTheBandAndMissesBeyondIt) {
+  const io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
+  PlanOptions options;
+  options.strategy = "tilted_peg";
+  const PlanResult result = PlanTask(task, options);
+  ASSERT_EQ(result.status, PlanStatus::kPlanned) << result.reason;
+  ASSERT_TRUE(result.certificate.has_value());
+  EXPECT_EQ(result.certificate->kind, "coverage");
+  EXPECT_FALSE(result.certificate->guaranteed);
+  const double delta = task.uncertainty.position;
+  const std::vector<std::string> search = {"approach", "descend", "slide", "pivot", "insert"};
+  for (const double offset : {0.0, -0.5 * delta, 0.5 * delta}) {
+    SCOPED_TRACE("offset " + std::to_string(offset * 1e3) + " mm");
+    sim::RolloutOptions world;
+    world.X_NT = Eigen::Translation3d(offset, 0, 0) * Eigen::Isometry3d::Identity();
+    const sim::RolloutResult rollout = sim::RunRollout(task, result.plan, world);
+    EXPECT_TRUE(rollout.success) << control::ToString(rollout.reason) << ": " << rollout.detail;
+    EXPECT_EQ(rollout.phases, search);
+  }
+  // Beyond the far end of the slide (the band, its margin and the drop's travel, and as much
+  // again), the corner never crosses the mouth edge.
+  std::map<std::string, double> choice(result.certificate->choice.begin(),
+                                       result.certificate->choice.end());
+  const double far =
+      2 * (choice.at("slide_start_m") + choice.at("slide_length_m") + task.hole->radius);
+  ASSERT_GT(far, delta);
+  sim::RolloutOptions beyond;
+  beyond.X_NT = Eigen::Translation3d(far, 0, 0) * Eigen::Isometry3d::Identity();
+  const sim::RolloutResult missed = sim::RunRollout(task, result.plan, beyond);
+  EXPECT_FALSE(missed.success);
+  EXPECT_EQ(missed.reason, control::FailureReason::kMissed) << missed.detail;
+}
+
+TEST(Strategies, TiltedPegSucceedsAtZeroOffsetOnEveryPegTask) {
+  int peg_tasks = 0;
+  for (const auto& path : ShippedTasks()) {
+    const io::Task task = io::LoadTask(path);
+    if (task.kind != io::TaskKind::kPegInHole) continue;
+    ++peg_tasks;
+    SCOPED_TRACE(path.filename().string());
+    PlanOptions options;
+    options.strategy = "tilted_peg";
+    const PlanResult result = PlanTask(task, options);
+    ASSERT_EQ(result.status, PlanStatus::kPlanned) << result.reason;
+    const sim::RolloutResult rollout = sim::RunRollout(task, result.plan, {});
+    EXPECT_TRUE(rollout.success) << control::ToString(rollout.reason) << ": " << rollout.detail;
+    EXPECT_NE(std::find(rollout.phases.begin(), rollout.phases.end(), "pivot"),
+              rollout.phases.end());  // found by the drop, not by luck on the way down
+  }
+  EXPECT_GE(peg_tasks, 5);
+}
+
+TEST(Strategies, TiltedPegIsInfeasibleWithoutATiltThatSticks) {
+  // Orientation uncertainty beyond the friction angle (atan 0.3 = 16.7 deg): no tilt keeps
+  // the corner lowest and sticks at the mouth edge.
+  PlanOptions options;
+  options.strategy = "tilted_peg";
+  const PlanResult result =
+      PlanTask(PlanarTaskWith("orientation: 0.5 deg", "orientation: 20 deg"), options);
+  EXPECT_EQ(result.status, PlanStatus::kInfeasible);
+  EXPECT_NE(result.reason.find("one-point tilt"), std::string::npos) << result.reason;
+  const io::Task stacking = io::LoadTask(kSourceDir / "data/tasks/stacking.yaml");
+  EXPECT_EQ(PlanTask(stacking, options).status, PlanStatus::kInvalidTask);
 }
 
 TEST(Strategies, WrongKindOfTaskIsInvalidAndUnknownNamesThrow) {
