@@ -196,7 +196,8 @@ PlanResult PlanOnePoint(const io::Task& task, const PlanOptions& options) {
           << " deg, land its lowest corner in the " << a.one_point.window * 1e3
           << " mm window at the mouth edge K, pivot about K with O = K until it is within "
           << residual * 180 / M_PI << " deg of upright, then push it in with zero moment about "
-          << "its bottom centre. The position uncertainty of " << delta * 1e3
+          << (upright.robust_insert ? "a robust O on its axis" : "its bottom centre")
+          << ". The position uncertainty of " << delta * 1e3
           << " mm is inside the one-point entry zone of " << a.one_point.delta_max * 1e3
           << " mm by " << margin * 1e3 << " mm.";
   result.summary = summary.str();
