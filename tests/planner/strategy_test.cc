@@ -121,7 +121,7 @@ TEST(Strategies, EveryStrategyOnEveryTaskPlansOrSaysWhy) {
   EXPECT_TRUE(SchemaValid(written, output)) << output;
 }
 
-TEST(Strategies, AutoPlansSucceedAtZeroOffsetAndOthersRunWithoutFault) {
+TEST(Strategies, EveryPlanSucceedsAtZeroOffset) {
   for (const auto& path : ShippedTasks()) {
     const io::Task task = io::LoadTask(path);
     std::vector<std::string> names = {"auto"};
@@ -136,9 +136,8 @@ TEST(Strategies, AutoPlansSucceedAtZeroOffsetAndOthersRunWithoutFault) {
       SCOPED_TRACE(path.filename().string() + " / " + result.strategy);
       const sim::RolloutResult rollout = sim::RunRollout(task, result.plan, {});
       EXPECT_NE(rollout.reason, control::FailureReason::kUnstable);
-      if (name == "auto") {
-        EXPECT_TRUE(rollout.success) << control::ToString(rollout.reason);
-      }
+      // Issue 6's acceptance: every emitted plan succeeds at zero offset, baselines included.
+      EXPECT_TRUE(rollout.success) << control::ToString(rollout.reason);
     }
   }
 }
