@@ -33,6 +33,7 @@ add_subdirectory(contact)
 add_subdirectory(control)
 add_subdirectory(sim)
 add_subdirectory(planner)
+add_subdirectory(verify)
 add_subdirectory(cli)
 
 if(FINEMOTION_BUILD_TESTS)

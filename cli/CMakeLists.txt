@@ -2,9 +2,9 @@
 # the only file that includes CLI11 (it costs seconds to compile).
 finemotion_add_library(cli
   SOURCES contact_command.cc plan_command.cc pose_option.cc robot_command.cc schema_command.cc
-          simulate_command.cc
+          simulate_command.cc verify_command.cc
           zones_command.cc
-  PUBLIC_DEPS finemotion::planner finemotion::sim finemotion::contact finemotion::control
+  PUBLIC_DEPS finemotion::verify finemotion::planner finemotion::sim finemotion::contact finemotion::control
               finemotion::io)
 
 add_executable(finemotion main.cc)

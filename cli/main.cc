@@ -14,6 +14,7 @@
 #include "cli/robot_command.h"
 #include "cli/schema_command.h"
 #include "cli/simulate_command.h"
+#include "cli/verify_command.h"
 #include "cli/zones_command.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -292,6 +293,74 @@ CLI::App* AddPlan(CLI::App& app, cli::PlanOptions& options) {
   return plan;
 }
 
+constexpr const char* kVerifyFooter = R"(
+What it does: plans the task (or reads --plan), then runs the plan in N worlds sampled from
+the task's uncertainty: the true hole's lateral offset (uniform within the position
+uncertainty; in 3D over its disc), its tilt (uniform within the orientation uncertainty; in
+3D toward any direction, and for a box a yaw too), the friction (uniform over the task's
+range), the sensor's noise stream, and the controller's error in its model of the peg (mass
+and centre of mass, --mass-error, --com-error). With several strategies every one runs in
+the same worlds (paired trials). Trial i's world depends on (--seed, i) alone, so the report
+is the same bytes for any --threads (its "timing" object aside).
+
+The report: success rate with a 95 % Wilson interval, failures by reason (missed, jammed,
+wedged, slipped, force_limit, timeout, unstable), time to success and peak contact force
+(median, p95, max), per-phase visits and times, and the worst trials with a simulate line
+that replays each (with the exact model: simulate has no model error). JSON keys
+(finemotion.verify/1): trials, successes, success_rate, wilson95 [low, high], failures
+{reason: count}, time_s {count, median, p95, max} for the first strategy, the same per
+strategy in strategies[], and timing {wall_s, trials_per_second}. docs/verify.md explains
+each figure.
+
+Examples:
+  finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000
+  finemotion verify data/tasks/planar_two_point.yaml --strategy all --trials 200 -o report.json
+  finemotion verify data/tasks/cylinder_peg_in_hole.yaml --plan plan.json --trials 100 --json
+Output files are written atomically: on any error no file is created or changed.
+Exit codes: 0 the campaign ran; 2 bad input or usage (one line says why, nothing runs);
+3 internal error.)";
+
+CLI::App* AddVerify(CLI::App& app, cli::VerifyOptions& options) {
+  CLI::App* verify = app.add_subcommand(
+      "verify",
+      "Run a plan in many worlds sampled from the task's uncertainty and report how often it "
+      "succeeds (with a 95 % interval), how it fails, and how it compares with the baselines.");
+  verify->add_option("TASK", options.task_path, "task file (YAML, finemotion: 1)")
+      ->required()
+      ->type_name("TASK.yaml");
+  verify->add_option("--plan", options.plan_path, "plan file (JSON, finemotion.plan/1)")
+      ->type_name("PLAN.json");
+  verify
+      ->add_option("--strategy", options.strategy,
+                   "strategy to plan and verify (when no --plan); all: the planned one and "
+                   "every baseline, side by side:\n" +
+                       cli::StrategyHelp())
+      ->capture_default_str()
+      ->type_name("NAME");
+  verify->add_option("--trials", options.trials, "number of sampled worlds")
+      ->capture_default_str()
+      ->type_name("N");
+  verify->add_option("--seed", options.seed, "campaign seed")->capture_default_str();
+  verify->add_option("--threads", options.threads, "worker threads (0: every core)")
+      ->capture_default_str()
+      ->type_name("T");
+  verify
+      ->add_option("--mass-error", options.mass_error,
+                   "the controller's mass estimate is off by a uniform fraction within +-this")
+      ->capture_default_str()
+      ->type_name("FRACTION");
+  verify
+      ->add_option("--com-error", options.com_error,
+                   "and its centre of mass by up to this (uniform in a ball; units allowed)")
+      ->capture_default_str()
+      ->type_name("LENGTH");
+  verify->add_flag("--json", options.json, "print the JSON report (finemotion.verify/1)");
+  verify->add_option("-o,--output", options.output_path, "also write the JSON report to FILE")
+      ->type_name("FILE");
+  verify->footer(kVerifyFooter);
+  return verify;
+}
+
 constexpr const char* kSchemaFooter = R"(
 What a schema is for: a JSON Schema (draft 2020-12) states what a file of a format may hold
 (every key, its type and unit, the required ones, kinds and their own keys, signs and
@@ -348,6 +417,8 @@ int main(int argc, char** argv) {
   const CLI::App* plan = AddPlan(app, plan_options);
   cli::SimulateOptions simulate_options;
   const CLI::App* simulate = AddSimulate(app, simulate_options);
+  cli::VerifyOptions verify_options;
+  const CLI::App* verify = AddVerify(app, verify_options);
   cli::SchemaOptions schema_options;
   const CLI::App* schema = AddSchema(app, schema_options);
 
@@ -358,6 +429,7 @@ int main(int argc, char** argv) {
     if (robot->parsed()) return cli::RunRobot(robot_options, std::cout);
     if (plan->parsed()) return cli::RunPlan(plan_options, std::cout);
     if (simulate->parsed()) return cli::RunSimulate(simulate_options, std::cout);
+    if (verify->parsed()) return cli::RunVerify(verify_options, std::cout);
     if (schema->parsed()) return cli::RunSchema(schema_options, std::cout);
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as "errors" with exit code 0.
@@ -368,6 +440,7 @@ int main(int argc, char** argv) {
                   : robot->parsed()    ? "robot "
                   : plan->parsed()     ? "plan "
                   : simulate->parsed() ? "simulate "
+                  : verify->parsed()   ? "verify "
                   : schema->parsed()   ? "schema "
                                        : "")
               << "--help')\n";

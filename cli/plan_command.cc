@@ -22,18 +22,23 @@ std::string StrategyHelp() {
   return text;
 }
 
-int RunPlan(const PlanOptions& options, std::ostream& out) {
-  const io::Task task = io::LoadTask(options.task_path);
-  bool known = options.strategy == "auto";
+void CheckStrategyName(const std::string& name, const std::string& extra) {
+  bool known = name == "auto" || (!extra.empty() && name == extra);
   std::string names = "auto";
+  if (!extra.empty()) names += ", " + extra;
   for (const planner::StrategyInfo& s : planner::Strategies()) {
-    known = known || s.name == options.strategy;
+    known = known || s.name == name;
     names += ", " + std::string(s.name);
   }
   if (!known) {
     throw io::InputError(OptionField("--strategy"),
-                         "'" + options.strategy + "' is not a strategy; choose " + names);
+                         "'" + name + "' is not a strategy; choose " + names);
   }
+}
+
+int RunPlan(const PlanOptions& options, std::ostream& out) {
+  const io::Task task = io::LoadTask(options.task_path);
+  CheckStrategyName(options.strategy);
   planner::PlanOptions plan_options;
   plan_options.strategy = options.strategy;
   plan_options.allow_search = !options.no_search;

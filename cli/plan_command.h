@@ -24,4 +24,8 @@ int RunPlan(const PlanOptions& options, std::ostream& out);
 // The strategies for --help: "name  description" lines.
 std::string StrategyHelp();
 
+// Throws io::InputError naming --strategy unless `name` is auto, a registered strategy, or
+// (with `extra`) that word too; the message lists every choice.
+void CheckStrategyName(const std::string& name, const std::string& extra = "");
+
 }  // namespace finemotion::cli

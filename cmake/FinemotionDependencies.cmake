@@ -13,6 +13,8 @@ find_package(fcl 0.7 REQUIRED CONFIG)
 find_package(yaml-cpp 0.7 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)
+# TBB: the verifier's trials in parallel (verify/campaign.cc, private).
+find_package(TBB 2021 REQUIRED CONFIG)
 # NLopt ships two configs (nlopt and nlopt_cxx); which one a plain find_package meets depends
 # on the search order, so pin the C++ one (the planner's robust choice uses its nlopt.hpp).
 if(NOT NLopt_DIR)

@@ -18,6 +18,7 @@ packages=(
   libbenchmark-dev                 # bench/
   liburdfdom-dev                   # URDF robot models (control/urdf_loader.cc)
   liborocos-kdl-dev                # tests, bench: robot dynamics cross-check and baseline
+  libtbb-dev                       # verify: trials in parallel
   python3-jsonschema python3-yaml  # tests: an independent validator for our JSON Schemas
 )
 

@@ -1,0 +1,131 @@
+#include "cli/verify_command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "cli/exit_codes.h"
+#include "cli/option_field.h"
+#include "cli/plan_command.h"
+#include "control/plan_file.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/task_loader.h"
+#include "io/units.h"
+#include "planner/strategy.h"
+#include "verify/campaign.h"
+#include "verify/verify_report.h"
+
+namespace finemotion::cli {
+namespace {
+
+// Far beyond any campaign a machine finishes: a typo (an extra digit or two) rather than a plan.
+constexpr long kMaxTrials = 100'000'000;
+constexpr int kMaxThreads = 1024;
+
+verify::StrategyRun Planned(const io::Task& task, const std::string& name) {
+  planner::PlanOptions plan_options;
+  plan_options.strategy = name;
+  const planner::PlanResult result = planner::PlanTask(task, plan_options);
+  if (result.status != planner::PlanStatus::kPlanned) {
+    throw io::InputError(OptionField("--strategy"),
+                         "'" + name + "' has no plan for this task: " + result.reason);
+  }
+  return {result.strategy, "planned", result.plan};
+}
+
+std::vector<verify::StrategyRun> ChooseRuns(const io::Task& task, const VerifyOptions& options,
+                                            std::vector<std::string>& plan_sources) {
+  if (!options.plan_path.empty()) {
+    if (options.strategy != "auto") {
+      throw io::InputError(OptionField("--strategy"), "give --plan or --strategy, not both");
+    }
+    control::Plan plan = control::ReadPlan(options.plan_path);
+    plan_sources = {options.plan_path};
+    return {{plan.strategy.empty() ? std::string("plan") : plan.strategy, options.plan_path,
+             std::move(plan)}};
+  }
+  std::vector<verify::StrategyRun> runs;
+  if (options.strategy == "all") {
+    // The planned strategy, then every baseline that plans for this task, in the order
+    // `finemotion plan --help` lists them.
+    runs.push_back(Planned(task, "auto"));
+    for (const planner::StrategyInfo& s : planner::Strategies()) {
+      if (!s.baseline) continue;
+      planner::PlanOptions plan_options;
+      plan_options.strategy = std::string(s.name);
+      const planner::PlanResult result = planner::PlanTask(task, plan_options);
+      if (result.status == planner::PlanStatus::kPlanned) {
+        runs.push_back({result.strategy, "planned", result.plan});
+      }
+    }
+  } else {
+    CheckStrategyName(options.strategy, "all");
+    runs.push_back(Planned(task, options.strategy));
+  }
+  plan_sources.assign(runs.size(), "");
+  return runs;
+}
+
+}  // namespace
+
+int RunVerify(const VerifyOptions& options, std::ostream& out) {
+  const io::Task task = io::LoadTask(options.task_path);
+  if (options.trials < 1 || options.trials > kMaxTrials) {
+    throw io::InputError(
+        OptionField("--trials"),
+        std::to_string(options.trials) + " must be between 1 and " + std::to_string(kMaxTrials));
+  }
+  if (options.threads < 0 || options.threads > kMaxThreads) {
+    throw io::InputError(OptionField("--threads"), std::to_string(options.threads) +
+                                                       " must be between 0 (every core) and " +
+                                                       std::to_string(kMaxThreads));
+  }
+  verify::CampaignOptions campaign;
+  campaign.trials = options.trials;
+  campaign.seed = options.seed;
+  campaign.threads = options.threads;
+  campaign.model_error.mass = options.mass_error;
+  try {
+    campaign.model_error.com = io::ParseQuantity(options.com_error, io::Quantity::kLength);
+  } catch (const std::invalid_argument& e) {
+    throw io::InputError(OptionField("--com-error"), "'" + options.com_error + "': " + e.what());
+  }
+  std::string why;
+  if (!campaign.model_error.IsValid(&why)) {
+    throw io::InputError(OptionField("--mass-error, --com-error"), why);
+  }
+  std::vector<std::string> plan_sources;
+  const std::vector<verify::StrategyRun> runs = ChooseRuns(task, options, plan_sources);
+  for (const verify::StrategyRun& run : runs) control::ValidatePlanForTask(run.plan, task);
+
+  // A progress line on a terminal only: a log file or a pipe gets the report alone.
+  const bool show = options.progress && isatty(fileno(stderr)) != 0;
+  const auto start = std::chrono::steady_clock::now();
+  verify::CampaignProgress progress;
+  if (show) {
+    progress = [&](long done, long total) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double rate = elapsed > 0 ? done / elapsed : 0;
+      const double eta = rate > 0 ? (total - done) / rate : 0;
+      std::fprintf(stderr, "\r  %ld / %ld trials  %.0f /s  ETA %.0f s   ", done, total, rate, eta);
+      if (done == total) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    };
+  }
+  const verify::CampaignResult result = verify::RunCampaign(task, runs, campaign, progress);
+  verify::ReportSources sources{options.task_path, plan_sources};
+  const std::string json = verify::CampaignReportJson(result, sources);
+  if (!options.output_path.empty()) {
+    const std::vector<io::FileContents> files = {{options.output_path, json}};
+    io::WriteFilesAtomically(files);
+  }
+  out << (options.json ? json : verify::CampaignReportText(result, sources)) << std::flush;
+  return kExitOk;
+}
+
+}  // namespace finemotion::cli

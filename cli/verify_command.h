@@ -1,0 +1,32 @@
+#pragma once
+// `finemotion verify TASK.yaml [--plan PLAN.json | --strategy NAME | --strategy all]
+// --trials N [--seed S] [--threads T] [-o report.json] [--json]`: a Monte Carlo campaign
+// (verify/campaign.h). Each trial samples a world from the task's uncertainty and runs every
+// chosen plan in it; the report gives the success rate with its 95 % Wilson interval, the
+// failures by reason, the time and force distributions, per-phase statistics and the worst
+// trials with the line that replays each.
+
+#include <ostream>
+#include <string>
+
+namespace finemotion::cli {
+
+struct VerifyOptions {
+  std::string task_path;
+  std::string plan_path;          // --plan: a plan file; else --strategy
+  std::string strategy = "auto";  // a strategy name, auto, or all (auto's plan and the baselines)
+  long trials = 1000;
+  unsigned long long seed = 1;
+  int threads = 0;           // 0: every core
+  double mass_error = 0.05;  // fraction
+  std::string com_error = "0.5 mm";
+  bool json = false;
+  std::string output_path;  // -o: the JSON report
+  bool progress = true;     // a progress line on stderr when it is a terminal
+};
+
+// Checks every input before any trial runs (io::InputError, exit 2); returns 0 when the
+// campaign ran (whatever its success rate).
+int RunVerify(const VerifyOptions& options, std::ostream& out);
+
+}  // namespace finemotion::cli

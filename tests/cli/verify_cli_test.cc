@@ -1,0 +1,88 @@
+// `finemotion verify` end to end: a small campaign in text and JSON (the keys of the public
+// contract, counts that add up, the same report for one and two threads), a plan file as
+// input, and bad input (exit 2, one line, no report file written).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/cli/cli_fixture.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using finemotion::test_support::CliResult;
+using finemotion::test_support::ReadFile;
+using ::testing::HasSubstr;
+
+class VerifyCli : public finemotion::test_support::CliTest {};
+
+TEST_F(VerifyCli, SmallCampaignReportsTheContractKeysForAnyThreadCount) {
+  const fs::path one = dir_ / "one.json", two = dir_ / "two.json";
+  const CliResult a =
+      Run("verify data/tasks/planar_two_point.yaml --strategy all --trials 6 "
+          "--threads 1 -o '" +
+          one.string() + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_THAT(a.out, HasSubstr("95 % interval"));
+  EXPECT_THAT(a.out, HasSubstr("two_point"));
+  EXPECT_THAT(a.out, HasSubstr("spiral_search"));
+  const CliResult b =
+      Run("verify data/tasks/planar_two_point.yaml --strategy all --trials 6 "
+          "--threads 2 --json -o '" +
+          two.string() + "'");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  nlohmann::json ja = nlohmann::json::parse(ReadFile(one)), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(jb, nlohmann::json::parse(ReadFile(two)));  // --json prints what -o writes
+  for (const char* key : {"trials", "successes", "success_rate", "wilson95", "failures", "time_s",
+                          "strategies", "timing"}) {
+    EXPECT_TRUE(ja.contains(key)) << key;
+  }
+  EXPECT_EQ(ja.at("trials"), 6);
+  EXPECT_GE(ja.at("strategies").size(), 4u);  // the planned one and the baselines
+  EXPECT_GT(ja.at("timing").at("trials_per_second").get<double>(), 0);
+  ja.erase("timing");
+  jb.erase("timing");
+  EXPECT_EQ(ja, jb);
+}
+
+TEST_F(VerifyCli, TakesAPlanFile) {
+  const fs::path plan = dir_ / "plan.json";
+  ASSERT_EQ(Run("plan data/tasks/planar_peg_in_hole.yaml -o '" + plan.string() + "'").exit_code, 0);
+  const CliResult r = Run("verify data/tasks/planar_peg_in_hole.yaml --plan '" + plan.string() +
+                          "' --trials 3 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("strategies")[0].at("plan"), plan.string());
+  EXPECT_EQ(j.at("strategies")[0].at("strategy"), "one_point");
+}
+
+TEST_F(VerifyCli, BadInputExitsTwoWithOneLineAndNoReport) {
+  const fs::path out = dir_ / "report.json";
+  auto expect_bad = [&](const std::string& args, const std::string& fragment) {
+    const CliResult res = Run("verify " + args + " -o '" + out.string() + "'");
+    EXPECT_EQ(res.exit_code, 2) << args << "\n" << res.out;
+    EXPECT_NE(res.err.find(fragment), std::string::npos) << args << ": " << res.err;
+    EXPECT_EQ(std::count(res.err.begin(), res.err.end(), '\n'), 1) << res.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  };
+  const std::string task = "data/tasks/planar_peg_in_hole.yaml";
+  expect_bad(task + " --trials 0", "--trials");
+  expect_bad(task + " --trials 1000000000000", "--trials");
+  expect_bad(task + " --threads -1", "--threads");
+  expect_bad(task + " --strategy nonesuch", "not a strategy");
+  expect_bad(task + " --strategy two_point", "no plan for this task");
+  expect_bad(task + " --mass-error 1.5", "mass error");
+  expect_bad(task + " --com-error '-1 mm'", "centre-of-mass");
+  expect_bad(task + " --com-error '1 kg'", "--com-error");
+  expect_bad(task + " --plan data/plans/planar_one_point.json --strategy one_point", "not both");
+  expect_bad(task + " --plan no_such_plan.json", "no_such_plan.json");
+  expect_bad("data/tasks/no_such_task.yaml", "no_such_task.yaml");
+  expect_bad("data/tasks/stacking.yaml --plan data/plans/planar_one_point.json", "");
+}
+
+}  // namespace

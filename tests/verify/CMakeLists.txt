@@ -1,0 +1,3 @@
+finemotion_add_test(verify_test
+  SOURCES campaign_test.cc random_stream_test.cc statistics_test.cc world_sampler_test.cc
+  DEPS finemotion::verify finemotion::planner finemotion::io)

@@ -1,0 +1,99 @@
+// A campaign's report does not depend on the thread count (timing aside), its trials are
+// paired across strategies, its counts add up, and a plan that does not fit the task is
+// refused before any trial runs.
+
+#include "verify/campaign.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "io/task_loader.h"
+#include "planner/strategy.h"
+#include "verify/verify_report.h"
+
+namespace finemotion::verify {
+namespace {
+
+const std::filesystem::path kSourceDir = FINEMOTION_SOURCE_DIR;
+
+StrategyRun Planned(const io::Task& task, const std::string& name) {
+  planner::PlanOptions options;
+  options.strategy = name;
+  const planner::PlanResult r = planner::PlanTask(task, options);
+  EXPECT_EQ(r.status, planner::PlanStatus::kPlanned) << name << ": " << r.reason;
+  return {r.strategy, "planned", r.plan};
+}
+
+nlohmann::json WithoutTiming(const std::string& text) {
+  nlohmann::json j = nlohmann::json::parse(text);
+  j.erase("timing");
+  return j;
+}
+
+TEST(Campaign, ReportIsTheSameForAnyThreadCount) {
+  const io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
+  const std::vector<StrategyRun> runs = {Planned(task, "auto"), Planned(task, "position_only")};
+  CampaignOptions options;
+  options.trials = 24;
+  options.seed = 11;
+  const ReportSources sources{"planar_peg_in_hole.yaml", {}};
+  options.threads = 1;
+  const CampaignResult one = RunCampaign(task, runs, options);
+  options.threads = 2;
+  const CampaignResult two = RunCampaign(task, runs, options);
+  const std::string a = CampaignReportJson(one, sources), b = CampaignReportJson(two, sources);
+  EXPECT_EQ(WithoutTiming(a).dump(), WithoutTiming(b).dump());
+  EXPECT_EQ(CampaignReportText(one, sources), CampaignReportText(two, sources));
+
+  // Counts add up; both strategies saw the same worlds (by trial index).
+  const nlohmann::json j = nlohmann::json::parse(a);
+  EXPECT_EQ(j.at("format"), "finemotion.verify/1");
+  ASSERT_EQ(j.at("strategies").size(), 2u);
+  for (const auto& s : j.at("strategies")) {
+    long failed = 0;
+    for (const auto& [reason, count] : s.at("failures").items()) failed += count.get<long>();
+    EXPECT_EQ(s.at("successes").get<long>() + failed, 24);
+    const double rate = s.at("success_rate").get<double>();
+    EXPECT_LE(s.at("wilson95")[0].get<double>(), rate);
+    EXPECT_GE(s.at("wilson95")[1].get<double>(), rate);
+  }
+  EXPECT_EQ(j.at("trials"), j.at("strategies")[0].at("trials"));
+  for (std::size_t s = 0; s < one.strategies.size(); ++s) {
+    for (long i = 0; i < options.trials; ++i) EXPECT_EQ(one.strategies[s].trials[i].trial, i);
+  }
+}
+
+TEST(Campaign, WithoutUncertaintyOrModelErrorEveryTrialIsTheNominalRun) {
+  io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
+  task.uncertainty = {};
+  task.friction.high = task.friction.low;
+  const StrategyRun run = Planned(task, "auto");
+  CampaignOptions options;
+  options.trials = 4;
+  options.model_error = {0, 0};
+  const CampaignResult result = RunCampaign(task, {run}, options);
+  for (const TrialOutcome& o : result.strategies[0].trials) {
+    EXPECT_TRUE(o.success);
+    // Only the sensor's noise differs between trials.
+    EXPECT_NEAR(o.time, result.strategies[0].trials[0].time, 0.05);
+  }
+}
+
+TEST(Campaign, RefusesBadOptionsAndPlansForAnotherTask) {
+  const io::Task planar = io::LoadTask(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
+  const io::Task spatial = io::LoadTask(kSourceDir / "data/tasks/cylinder_peg_in_hole.yaml");
+  const StrategyRun run = Planned(planar, "auto");
+  CampaignOptions options;
+  options.trials = 0;
+  EXPECT_THROW(RunCampaign(planar, {run}, options), std::invalid_argument);
+  options.trials = 2;
+  EXPECT_THROW(RunCampaign(planar, {}, options), std::invalid_argument);
+  options.model_error.mass = 1.5;
+  EXPECT_THROW(RunCampaign(planar, {run}, options), std::invalid_argument);
+  options.model_error = {};
+  EXPECT_ANY_THROW(RunCampaign(spatial, {run}, options));
+}
+
+}  // namespace
+}  // namespace finemotion::verify

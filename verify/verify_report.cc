@@ -1,0 +1,217 @@
+#include "verify/verify_report.h"
+
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
+#include "io/detail/json.h"
+#include "io/format.h"
+
+namespace finemotion::verify {
+namespace {
+
+using io::detail::Json;
+using io::detail::JsonNumber;
+
+constexpr control::FailureReason kReasons[] = {
+    control::FailureReason::kMissed,     control::FailureReason::kJammed,
+    control::FailureReason::kWedged,     control::FailureReason::kSlipped,
+    control::FailureReason::kForceLimit, control::FailureReason::kTimeout,
+    control::FailureReason::kUnstable};
+
+Json DistributionJson(const Distribution& d) {
+  return Json{{"count", d.count},
+              {"median", JsonNumber(d.median)},
+              {"p95", JsonNumber(d.p95)},
+              {"max", JsonNumber(d.max)}};
+}
+
+// The world of a trial as `simulate` takes it: the offset pose and the friction; the
+// sensor's stream is its seed. The model error has no simulate option: a replay runs with
+// the exact model (the report says so).
+std::string ReplayLine(int dimension, const SampledWorld& w, const std::string& task,
+                       const std::string& plan) {
+  std::ostringstream line;
+  line << std::setprecision(17) << "finemotion simulate " << task << " --plan " << plan
+       << " --offset \"";
+  if (dimension == 2) {
+    line << w.offset.x() << " 0 " << w.tilt;
+  } else {
+    // R = Rz(yaw) Ry(pitch) Rx(roll) (docs/notation.md), from the sampled rotation.
+    const Eigen::Vector3d ypr = w.X_NT.linear().eulerAngles(2, 1, 0);
+    line << w.offset.x() << " " << w.offset.y() << " 0 " << ypr(2) << " " << ypr(1) << " "
+         << ypr(0);
+  }
+  line << "\" --mu " << w.mu << " --seed " << w.sensor_seed;
+  return line.str();
+}
+
+}  // namespace
+
+StrategySummary Summarise(const StrategyOutcomes& outcomes) {
+  StrategySummary s;
+  s.strategy = outcomes.run.strategy;
+  s.trials = static_cast<long>(outcomes.trials.size());
+  std::vector<double> times, forces;
+  std::vector<long> count(std::size(kReasons), 0);
+  for (const TrialOutcome& o : outcomes.trials) {
+    forces.push_back(o.max_force);
+    if (o.success) {
+      ++s.successes;
+      times.push_back(o.time);
+      continue;
+    }
+    for (std::size_t k = 0; k < std::size(kReasons); ++k) {
+      if (o.reason == kReasons[k]) ++count[k];
+    }
+  }
+  for (std::size_t k = 0; k < std::size(kReasons); ++k) {
+    if (count[k] > 0)
+      s.failures.emplace_back(std::string(control::ToString(kReasons[k])), count[k]);
+  }
+  s.wilson95 = WilsonInterval(s.successes, s.trials);
+  s.time_to_success = verify::Summarise(times);
+  s.peak_force = verify::Summarise(forces);
+  const control::Plan& plan = outcomes.run.plan;
+  for (std::size_t p = 0; p < plan.phases.size(); ++p) {
+    StrategySummary::Phase phase;
+    phase.name = plan.phases[p].name;
+    std::vector<double> t;
+    for (const TrialOutcome& o : outcomes.trials) {
+      if (o.phase_visited[p]) t.push_back(o.phase_time[p]);
+    }
+    phase.visits = static_cast<long>(t.size());
+    phase.time = verify::Summarise(std::move(t));
+    s.phases.push_back(std::move(phase));
+  }
+  // Failures in trial order, then successes from the slowest (ties by trial index).
+  std::vector<const TrialOutcome*> order;
+  for (const TrialOutcome& o : outcomes.trials) order.push_back(&o);
+  std::stable_sort(order.begin(), order.end(), [](const TrialOutcome* a, const TrialOutcome* b) {
+    if (a->success != b->success) return !a->success;
+    if (!a->success) return false;  // failures keep trial order
+    return a->time > b->time;
+  });
+  for (std::size_t k = 0; k < order.size() && static_cast<int>(k) < kWorstTrials; ++k) {
+    s.worst_trials.push_back(order[k]->trial);
+  }
+  return s;
+}
+
+std::string CampaignReportJson(const CampaignResult& result, const ReportSources& sources) {
+  Json j;
+  j["format"] = "finemotion.verify/1";
+  j["task"] = sources.task;
+  const CampaignOptions& o = result.options;
+  j["seed"] = o.seed;
+  j["model_error"] = {{"mass_fraction", JsonNumber(o.model_error.mass)},
+                      {"com_m", JsonNumber(o.model_error.com)}};
+  Json strategies = Json::array();
+  for (std::size_t k = 0; k < result.strategies.size(); ++k) {
+    const StrategyOutcomes& outcomes = result.strategies[k];
+    const StrategySummary s = Summarise(outcomes);
+    Json e;
+    e["strategy"] = s.strategy;
+    e["plan"] = k < sources.plans.size() && !sources.plans[k].empty() ? sources.plans[k]
+                                                                      : std::string("planned");
+    e["trials"] = s.trials;
+    e["successes"] = s.successes;
+    e["success_rate"] = JsonNumber(static_cast<double>(s.successes) / s.trials);
+    e["wilson95"] = {JsonNumber(s.wilson95.low), JsonNumber(s.wilson95.high)};
+    Json failures = Json::object();
+    for (const auto& [reason, count] : s.failures) failures[reason] = count;
+    e["failures"] = failures;
+    e["time_s"] = DistributionJson(s.time_to_success);
+    e["peak_force_n"] = DistributionJson(s.peak_force);
+    Json phases = Json::array();
+    for (const StrategySummary::Phase& p : s.phases) {
+      phases.push_back(
+          {{"name", p.name}, {"visits", p.visits}, {"time_s", DistributionJson(p.time)}});
+    }
+    e["phases"] = phases;
+    Json worst = Json::array();
+    for (std::uint64_t t : s.worst_trials) {
+      const TrialOutcome& to = outcomes.trials[t];
+      const SampledWorld& w = result.worlds[t];
+      Json trial;
+      trial["trial"] = t;
+      trial["outcome"] = to.success ? "success" : "failure";
+      trial["reason"] =
+          to.success ? Json(nullptr) : Json(std::string(control::ToString(to.reason)));
+      trial["time_s"] = JsonNumber(to.time);
+      trial["offset_m"] = {JsonNumber(w.offset.x()), JsonNumber(w.offset.y())};
+      trial["tilt_rad"] = JsonNumber(w.tilt);
+      trial["mu"] = JsonNumber(w.mu);
+      trial["sensor_seed"] = w.sensor_seed;
+      trial["mass_scale"] = JsonNumber(w.mass_scale);
+      worst.push_back(trial);
+    }
+    e["worst_trials"] = worst;
+    strategies.push_back(e);
+  }
+  // The first strategy's figures at the top level, as the one a user asked about; the rest
+  // side by side in "strategies".
+  for (const char* key :
+       {"trials", "successes", "success_rate", "wilson95", "failures", "time_s"}) {
+    j[key] = strategies[0][key];
+  }
+  j["strategies"] = strategies;
+  const double total =
+      static_cast<double>(o.trials) * static_cast<double>(result.strategies.size());
+  j["timing"] = {{"wall_s", JsonNumber(result.wall_seconds)},
+                 {"trials_per_second",
+                  JsonNumber(result.wall_seconds > 0 ? total / result.wall_seconds : 0.0)}};
+  return io::detail::DumpJson(j);
+}
+
+std::string CampaignReportText(const CampaignResult& result, const ReportSources& sources) {
+  std::ostringstream out;
+  const CampaignOptions& o = result.options;
+  out << "verify: " << sources.task << ", " << o.trials << " trials, seed " << o.seed
+      << " (model error: mass ±" << io::FormatSignificant(100 * o.model_error.mass)
+      << " %, centre of mass " << io::FormatLength(o.model_error.com) << ")\n\n";
+  out << std::left << std::setw(20) << "strategy" << std::setw(10) << "success" << std::setw(20)
+      << "95 % interval" << std::setw(18) << "time median/p95" << std::setw(18)
+      << "peak force med/p95"
+      << "failures\n";
+  for (const StrategyOutcomes& outcomes : result.strategies) {
+    const StrategySummary s = Summarise(outcomes);
+    std::ostringstream rate, interval, time, force, failures;
+    rate << io::FormatSignificant(100.0 * s.successes / s.trials, 4) << " %";
+    interval << "[" << io::FormatSignificant(100 * s.wilson95.low, 4) << ", "
+             << io::FormatSignificant(100 * s.wilson95.high, 4) << "] %";
+    if (s.time_to_success.count > 0) {
+      time << io::FormatSignificant(s.time_to_success.median, 3) << "/"
+           << io::FormatSignificant(s.time_to_success.p95, 3) << " s";
+    } else {
+      time << "-";
+    }
+    force << io::FormatSignificant(s.peak_force.median, 3) << "/"
+          << io::FormatSignificant(s.peak_force.p95, 3) << " N";
+    for (const auto& [reason, count] : s.failures) failures << reason << " " << count << "  ";
+    if (s.failures.empty()) failures << "none";
+    out << std::setw(20) << s.strategy << std::setw(10) << rate.str() << std::setw(20)
+        << interval.str() << std::setw(18) << time.str() << std::setw(18) << force.str()
+        << failures.str() << "\n";
+  }
+  for (std::size_t k = 0; k < result.strategies.size(); ++k) {
+    const StrategyOutcomes& outcomes = result.strategies[k];
+    const StrategySummary s = Summarise(outcomes);
+    bool any_failure = false;
+    for (std::uint64_t t : s.worst_trials) any_failure |= !outcomes.trials[t].success;
+    if (!any_failure) continue;
+    const std::string plan = k < sources.plans.size() && !sources.plans[k].empty()
+                                 ? sources.plans[k]
+                                 : std::string("PLAN.json");
+    out << "\n" << s.strategy << ": failed trials, to replay (with the exact model):\n";
+    for (std::uint64_t t : s.worst_trials) {
+      const TrialOutcome& to = outcomes.trials[t];
+      if (to.success) continue;
+      out << "  trial " << t << " (" << control::ToString(to.reason)
+          << "): " << ReplayLine(result.dimension, result.worlds[t], sources.task, plan) << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace finemotion::verify

@@ -1,0 +1,51 @@
+#pragma once
+// The report of a campaign (docs/verify.md): per strategy the success rate with its 95 %
+// Wilson interval, the failure taxonomy, the time-to-success and peak-force distributions,
+// per-phase statistics and the worst trials with what replays them; side by side when there
+// are several strategies. JSON (finemotion.verify/1) for programs, a table for people.
+//
+// Everything but the "timing" object is a function of the task, the plans, the seed and the
+// trial count: the same bytes for any thread count.
+
+#include <string>
+#include <vector>
+
+#include "verify/campaign.h"
+#include "verify/statistics.h"
+
+namespace finemotion::verify {
+
+// The statistics of one strategy over the campaign.
+struct StrategySummary {
+  std::string strategy;
+  long trials = 0;
+  long successes = 0;
+  Interval wilson95;
+  std::vector<std::pair<std::string, long>> failures;  // reason → count, reasons in enum order
+  Distribution time_to_success;                        // s, over the successes
+  Distribution peak_force;                             // N, over every trial
+  struct Phase {
+    std::string name;
+    long visits = 0;    // trials that entered it
+    Distribution time;  // s, over those trials
+  };
+  std::vector<Phase> phases;                // in plan order
+  std::vector<std::uint64_t> worst_trials;  // failures first (by index), then the slowest
+};
+
+StrategySummary Summarise(const StrategyOutcomes& outcomes);
+
+// How many worst trials the report lists per strategy.
+inline constexpr int kWorstTrials = 5;
+
+struct ReportSources {
+  std::string task;  // the task file's path as given
+  // The plan file of each strategy, as given (empty: planned for this campaign); the replay
+  // lines name it, or "PLAN.json" when there is none.
+  std::vector<std::string> plans;
+};
+
+std::string CampaignReportJson(const CampaignResult& result, const ReportSources& sources);
+std::string CampaignReportText(const CampaignResult& result, const ReportSources& sources);
+
+}  // namespace finemotion::verify
