@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "control/detail/unchecked_dynamics.h"
 #include "geometry/demand.h"
 
 namespace finemotion::control {
@@ -35,15 +36,16 @@ using Mat = Eigen::Matrix<double, M, M>;
 template <int M>
 using Vec = Eigen::Matrix<double, M, 1>;
 
-// LDLᵀ C = U D Uᵀ (U unit lower) of a symmetric M × M matrix; D's entries are the pivots,
-// equal to the squared diagonal R_ii² of the Cholesky factor C = R Rᵀ, with no square root on
-// the critical path. Right-looking: each pivot's rank-1 update of the trailing block is
-// independent work, so only the pivots themselves form a chain (a row-by-row factorisation
-// chains every dot product of a row). Returns the smallest pivot (0 when C is not positive
-// definite, U and inv_d then unusable); U's strict lower triangle is written.
-template <int M>
-double LdltPivots(const Mat<M>& C, Mat<M>& U, Vec<M>& inv_d) {
-  Mat<M> W = C;  // the trailing block, updated in place (lower triangle)
+// LDLᵀ C = U D Uᵀ (U unit lower) of a symmetric M × M matrix, in place: W holds C's lower
+// triangle on entry and U's strict lower triangle on return (its diagonal and upper part are
+// left as they were). D's entries are the pivots, equal to the squared diagonal R_ii² of the
+// Cholesky factor C = R Rᵀ, with no square root on the critical path. Right-looking: each
+// pivot's rank-1 update of the trailing block is independent work, so only the pivots
+// themselves form a chain (a row-by-row factorisation chains every dot product of a row).
+// In place because a 6 × 6 copy is a `rep movs` here, slow for its size. Returns the
+// smallest pivot (0 when C is not positive definite, W and inv_d then unusable).
+template <int M, typename Matrix>
+double LdltPivotsInPlace(Matrix& W, Vec<M>& inv_d) {
   double min_pivot = std::numeric_limits<double>::infinity();
   for (int j = 0; j < M; ++j) {
     const double d = W(j, j);
@@ -51,18 +53,20 @@ double LdltPivots(const Mat<M>& C, Mat<M>& U, Vec<M>& inv_d) {
     min_pivot = std::min(min_pivot, d);
     const double inv = 1 / d;
     inv_d(j) = inv;
-    for (int i = j + 1; i < M; ++i) U(i, j) = W(i, j) * inv;
+    Vec<M> u;
+    for (int i = j + 1; i < M; ++i) u(i) = W(i, j) * inv;
     for (int c = j + 1; c < M; ++c) {
-      for (int i = c; i < M; ++i) W(i, c) -= W(i, j) * U(c, j);
+      for (int i = c; i < M; ++i) W(i, c) -= W(i, j) * u(c);
     }
+    for (int i = j + 1; i < M; ++i) W(i, j) = u(i);
   }
   return min_pivot;
 }
 
 // C⁻¹ from C = U D Uᵀ: X = U⁻¹ (unit lower, no divisions), C⁻¹ = Xᵀ D⁻¹ X, scaled on both
 // sides by diag(s): returns diag(s) C⁻¹ diag(s).
-template <int M>
-Mat<M> ScaledInverseFromLdlt(const Mat<M>& U, const Vec<M>& inv_d, const Vec<M>& s) {
+template <int M, typename Matrix>
+Mat<M> ScaledInverseFromLdlt(const Matrix& U, const Vec<M>& inv_d, const Vec<M>& s) {
   Mat<M> X;
   for (int j = 0; j < M; ++j) {
     X(j, j) = 1;
@@ -151,79 +155,110 @@ bool FactorMassMatrix(const MatrixX& A, MassFactor& f, bool keep_l, MatrixX& L) 
   return true;
 }
 
-// The task model from A's factor: M task rows, N as in FactorMassMatrix.
-template <int M, int N>
+// One row y of Y = L⁻¹ [J0ᵀ extra…] (M + E entries) into the M × (M + E) Gram matrix
+// G = YᵀY (J0 A⁻¹ J0ᵀ, then J0 A⁻¹ b, …). Whole columns: a column-major rank-1 update runs in
+// packets, so the full block costs less than its lower triangle alone would (which is all the
+// scaling and the factorisation below read). The first row assigns rather than adds: Eigen
+// fills a Zero() one scalar at a time, which costs as much as a rank-1 update here.
+template <int M, int E>
+EIGEN_STRONG_INLINE void AddGramRow(const Eigen::Matrix<double, 1, M + E>& y, bool first,
+                                    Eigen::Matrix<double, M, M + E>& G) {
+  if (first) {
+    G.noalias() = y.template head<M>().transpose() * y;
+  } else {
+    G.noalias() += y.template head<M>().transpose() * y;
+  }
+}
+
+// The task model from A's factor: M task rows, N as in FactorMassMatrix. kFormLambda: Λ0, μ0
+// and p0 as matrices and vectors (the general model); otherwise only what LambdaTimes needs
+// (OperationalSpaceModel::form_lambda), with b and g entering as their sum.
+template <int M, int N, bool kFormLambda>
 void CalcTaskModel(const MassFactor& f, const VectorX& b, const VectorX& g,
                    const Eigen::Ref<const Eigen::VectorXd>& v,
                    const OperationalSpaceOptions& options, OperationalSpaceModel& os) {
   const int n = N > 0 ? N : os.nv;
   // J0 has exactly M rows: a fixed-row view reads its columns without runtime strides.
   const Eigen::Map<const Eigen::Matrix<double, M, Eigen::Dynamic>> J(os.J.data(), M, n);
-  // Z = U⁻¹ [J0ᵀ  b  g] by forward substitution, row by row (rows are short: M + 2, fixed
-  // size), then Y = D^-½ Z = L⁻¹ [J0ᵀ b g]. Its Gram matrix YᵀY holds J0 A⁻¹ J0ᵀ, J0 A⁻¹ b
-  // and J0 A⁻¹ g (only those M × (M + 2) entries are summed, one rank-1 update per row).
-  using Row = Eigen::Matrix<double, 1, M + 2>;
-  Eigen::Matrix<double, kMaxDof, M + 2, Eigen::RowMajor> Z;
-  // G starts from the first row's update rather than from zeros: Eigen fills a Zero() one
-  // scalar at a time, which costs as much as a rank-1 update here.
-  Eigen::Matrix<double, M, M + 2> G;
+  // Z = U⁻¹ [J0ᵀ  b  g] (or [J0ᵀ  b + g]) by forward substitution, row by row (rows are
+  // short: M + E, fixed size), then Y = D^-½ Z = L⁻¹ [J0ᵀ b g]. Its Gram matrix YᵀY holds
+  // J0 A⁻¹ J0ᵀ, J0 A⁻¹ b and J0 A⁻¹ g (one rank-1 update per row, AddGramRow).
+  constexpr int E = kFormLambda ? 2 : 1;
+  using Row = Eigen::Matrix<double, 1, M + E>;
+  Eigen::Matrix<double, kMaxDof, M + E, Eigen::RowMajor> Z;
+  Eigen::Matrix<double, M, M + E> G;
   if (n == 0) G.setZero();
   const bool keep_y = os.keep_factors;
   if (keep_y) os.Y.resize(n, M);
   for (int i = 0; i < n; ++i) {
     Row row;
     row.template head<M>() = J.col(i).transpose();
-    row(M) = b(i);
-    row(M + 1) = g(i);
+    if constexpr (kFormLambda) {
+      row(M) = b(i);
+      row(M + 1) = g(i);
+    } else {
+      row(M) = b(i) + g(i);
+    }
     const double* Ui = f.U[i];
     for (int k = 0; k < i; ++k) row -= Ui[k] * Z.row(k);
     Z.row(i) = row;
     const Row y = row * f.inv_sqrt_d[i];
     if (keep_y) os.Y.row(i) = y.template head<M>();
-    if (i == 0) {
-      G.noalias() = y.template head<M>().transpose() * y;
-    } else {
-      G.noalias() += y.template head<M>().transpose() * y;
-    }
+    AddGramRow<M, E>(y, i == 0, G);
   }
-  // G's M × M block is exactly symmetric: each rank-1 update is (y_a y_b = y_b y_a).
-  const Mat<M> lambda_inv = G.template leftCols<M>();
-  const Vec<M> ja_b = G.col(M);      // J0 A⁻¹ b
-  const Vec<M> ja_g = G.col(M + 1);  // J0 A⁻¹ g
-
   // Jacobi scaling: C = D Λ⁻¹ D with a unit diagonal.
-  const double max_diag = lambda_inv.diagonal().maxCoeff();
-  Mat<M> lambda;
+  double max_diag = 0;
+  for (int i = 0; i < M; ++i) max_diag = std::max(max_diag, G(i, i));
+  // C's factor: in the model's storage when it is kept there (form_lambda = false).
+  Mat<M> local_factor;
+  if constexpr (!kFormLambda) os.lambda_factor.resize(M, M);
+  Eigen::Map<Mat<M>> U(kFormLambda ? local_factor.data() : os.lambda_factor.data());
+  Vec<M> inv_pivot, d;
   if (!(max_diag > 0)) {  // the point does not move (a link fixed to the base)
     os.status = OperationalSpaceStatus::kNearSingular;
     os.min_pivot = 0;
-    lambda.setZero();
+    // Λ0 = 0: D = 0 with the identity for C's factor.
+    U.setIdentity();
+    inv_pivot.setOnes();
+    d.setZero();
   } else {
-    Vec<M> d;
-    for (int i = 0; i < M; ++i)
-      d(i) = 1 / std::sqrt(std::max(lambda_inv(i, i), kZeroRowTol * max_diag));
-    const Mat<M> C = d.asDiagonal() * lambda_inv * d.asDiagonal();
-    Mat<M> U;
-    Vec<M> inv_pivot;
-    const double pivot = LdltPivots<M>(C, U, inv_pivot);
+    for (int i = 0; i < M; ++i) d(i) = 1 / std::sqrt(std::max(G(i, i), kZeroRowTol * max_diag));
+    // The lower triangle of C + shift I (only that is factored).
+    auto scaled = [&](double shift) {
+      for (int j = 0; j < M; ++j) {
+        for (int i = j; i < M; ++i) U(i, j) = d(i) * G(i, j) * d(j);
+        U(j, j) += shift;
+      }
+    };
+    scaled(0);
+    const double pivot = LdltPivotsInPlace<M>(U, inv_pivot);
     os.min_pivot = pivot;
     if (pivot >= options.pivot_threshold) {
       os.status = OperationalSpaceStatus::kOk;
     } else {
       os.status = OperationalSpaceStatus::kNearSingular;
       const double w = 1 - pivot / options.pivot_threshold;
-      Mat<M> damped = C;
-      damped.diagonal().array() += options.max_damping * w * w;
+      scaled(options.max_damping * w * w);
       // C is positive semi-definite and δ² > 0 (w > 0 here), so this factorisation succeeds.
-      const double damped_pivot = LdltPivots<M>(damped, U, inv_pivot);
+      const double damped_pivot = LdltPivotsInPlace<M>(U, inv_pivot);
       FM_DEMAND(damped_pivot > 0, "damped task-space matrix must be positive definite");
     }
-    lambda = ScaledInverseFromLdlt<M>(U, inv_pivot, d);
   }
   const Vec<M> jdot_v = os.jdot_v;
-  os.lambda = lambda;
-  os.mu = lambda * (ja_b - jdot_v);
-  os.p = lambda * ja_g;
+  if constexpr (kFormLambda) {
+    const Mat<M> lambda =
+        max_diag > 0 ? ScaledInverseFromLdlt<M>(U, inv_pivot, d) : Mat<M>(Mat<M>::Zero());
+    const Vec<M> ja_b = G.col(M);      // J0 A⁻¹ b
+    const Vec<M> ja_g = G.col(M + 1);  // J0 A⁻¹ g
+    os.lambda = lambda;
+    os.mu = lambda * (ja_b - jdot_v);
+    os.p = lambda * ja_g;
+  } else {
+    U.diagonal() = inv_pivot;  // the stored form: 1 / P on the diagonal
+    os.lambda_scale = d;
+    const Vec<M> ja_bg = G.col(M);  // J0 A⁻¹ (b + g)
+    os.bias_acceleration = ja_bg - jdot_v;
+  }
   Vec<M> twist = Vec<M>::Zero();
   for (int j = 0; j < n; ++j) twist += J.col(j) * v(j);
   os.twist = twist;
@@ -236,14 +271,24 @@ bool CalcModel(const MatrixX& A, const VectorX& b, const VectorX& g,
                OperationalSpaceModel& os) {
   MassFactor factor;
   if (!FactorMassMatrix<N>(A, factor, os.keep_factors, os.L)) return false;
-  CalcTaskModel<M, N>(factor, b, g, v, options, os);
+  if (os.form_lambda) {
+    CalcTaskModel<M, N, true>(factor, b, g, v, options, os);
+  } else {
+    CalcTaskModel<M, N, false>(factor, b, g, v, options, os);
+  }
   return true;
 }
 
 void ZeroOutputs(OperationalSpaceModel& os) {
-  os.lambda.setZero(os.dim, os.dim);
-  os.mu.setZero(os.dim);
-  os.p.setZero(os.dim);
+  if (os.form_lambda) {
+    os.lambda.setZero(os.dim, os.dim);
+    os.mu.setZero(os.dim);
+    os.p.setZero(os.dim);
+  } else {
+    os.lambda_factor.setIdentity(os.dim, os.dim);
+    os.lambda_scale.setZero(os.dim);
+    os.bias_acceleration.setZero(os.dim);
+  }
   if (os.keep_factors) os.Y.setZero(os.nv, os.dim);
   os.min_pivot = 0;
 }
@@ -297,22 +342,48 @@ OperationalSpaceModel MakeOperationalSpaceModel(const RobotModel& model) {
   os.p.setZero(os.dim);
   os.L.setZero(os.nv, os.nv);
   os.Y.setZero(os.nv, os.dim);
+  os.lambda_factor.setIdentity(os.dim, os.dim);
+  os.lambda_scale.setZero(os.dim);
+  os.bias_acceleration.setZero(os.dim);
   return os;
 }
 
-void CalcOperationalSpaceModel(const RobotModel& model, RobotData& data, int frame,
-                               const Eigen::Vector3d& p_LP,
-                               const Eigen::Ref<const Eigen::VectorXd>& v,
-                               const OperationalSpaceOptions& options, OperationalSpaceModel& os) {
+namespace {
+
+// The model overload of CalcOperationalSpaceModel, with or without the check of v.
+void ModelAtPoint(const RobotModel& model, const RobotData& data, int frame,
+                  const Eigen::Vector3d& p_LP, const Eigen::Ref<const Eigen::VectorXd>& v,
+                  const OperationalSpaceOptions& options, bool check_v, OperationalSpaceModel& os) {
   FM_DEMAND(os.nv == model.nv && os.dim == model.TaskDimension(),
             "OperationalSpaceModel was made for another model");
   FM_DEMAND(data.nv == model.nv, "RobotData was made for another model");
   Jacobian J6;
   Vector6 jdot_v6;
   Eigen::Vector3d p_WP;
-  CalcPointKinematics(model, data, frame, p_LP, v, J6, jdot_v6, p_WP);  // checks its arguments
+  if (check_v) {
+    CalcPointKinematics(model, data, frame, p_LP, v, J6, jdot_v6, p_WP);  // checks its arguments
+  } else {
+    detail::PointKinematicsUnchecked(model, data, frame, p_LP, v, J6, jdot_v6, p_WP);
+  }
   CalcOperationalSpaceModel(J6, jdot_v6, p_WP, data.mass_matrix, data.bias, data.gravity, v,
                             options, os);
+}
+
+}  // namespace
+
+void CalcOperationalSpaceModel(const RobotModel& model, const RobotData& data, int frame,
+                               const Eigen::Vector3d& p_LP,
+                               const Eigen::Ref<const Eigen::VectorXd>& v,
+                               const OperationalSpaceOptions& options, OperationalSpaceModel& os) {
+  ModelAtPoint(model, data, frame, p_LP, v, options, /*check_v=*/true, os);
+}
+
+void detail::OperationalSpaceModelUnchecked(const RobotModel& model, const RobotData& data,
+                                            int frame, const Eigen::Vector3d& p_LP,
+                                            const Eigen::Ref<const Eigen::VectorXd>& v,
+                                            const OperationalSpaceOptions& options,
+                                            OperationalSpaceModel& os) {
+  ModelAtPoint(model, data, frame, p_LP, v, options, /*check_v=*/false, os);
 }
 
 void CalcOperationalSpaceModel(const Jacobian& J0, const Vector6& jdot_v,
@@ -346,6 +417,7 @@ void CalcOperationalSpaceModel(const Jacobian& J0, const Vector6& jdot_v,
 void MoveReferencePoint(const OperationalSpaceModel& at_w, const Eigen::Vector3d& p_WO,
                         OperationalSpaceModel& out) {
   FM_DEMAND(p_WO.allFinite(), "MoveReferencePoint: non-finite point");
+  FM_DEMAND(at_w.form_lambda, "MoveReferencePoint: the model was computed without Λ0");
   const Vector3d e = p_WO - at_w.p_WP;
   if (&out != &at_w) out = at_w;
   out.p_WP = p_WO;
@@ -428,6 +500,7 @@ void ProjectToNullSpace(const OperationalSpaceModel& os,
   FM_DEMAND(tau0.size() == os.nv && tau_null.size() == os.nv,
             "ProjectToNullSpace: torques must have nv entries");
   FM_DEMAND(os.keep_factors, "ProjectToNullSpace: the model was computed without its factors");
+  FM_DEMAND(os.form_lambda, "ProjectToNullSpace: the model was computed without Λ0");
   const int n = os.nv;
   // J̄ᵀ Γ0 = Λ J0 A⁻¹ Γ0 = Λ Yᵀ (L⁻¹ Γ0).
   VectorX z(n);

@@ -75,6 +75,17 @@ struct OperationalSpaceModel {
   bool keep_factors = true;
   MatrixX L;          // nv × nv: Cholesky factor of A (lower), A = L Lᵀ
   JointTaskMatrix Y;  // nv × dim: L⁻¹ J0ᵀ
+  // form_lambda = false is for a caller that needs Λ0 only times vectors (the control law,
+  // HybridController::Step): lambda, mu and p are then not formed (they keep their old
+  // values) and the model holds instead the factor the regularisation already computed,
+  // C = U P Uᵀ of the scaled C (damped when kNearSingular), with Λ0 = D C⁻¹ D, and
+  // J0 A⁻¹ (b + g) − J̇0 q̇, whose product with Λ0 is μ0 + p0. LambdaTimes applies Λ0: two
+  // triangular solves instead of the explicit inverse and its products. MoveReferencePoint
+  // and ProjectToNullSpace need the formed model.
+  bool form_lambda = true;
+  TaskMatrix lambda_factor;      // dim × dim: U's strict lower triangle, 1 / P on the diagonal
+  TaskVector lambda_scale;       // dim: D's diagonal
+  TaskVector bias_acceleration;  // dim: J0 A⁻¹ (b + g) − J̇0 q̇, minus ẍ at Γ = 0
 };
 
 // Buffers sized for `model` (call once, outside the real-time loop).
@@ -83,7 +94,7 @@ OperationalSpaceModel MakeOperationalSpaceModel(const RobotModel& model);
 // The model at point P (p_LP in link frame `frame`), from the joint-space model in `data`
 // (CalcJointSpaceModel ran with the same q and v). `v` is q̇. Throws std::invalid_argument
 // for a bad frame, a non-finite point or a v of the wrong size.
-void CalcOperationalSpaceModel(const RobotModel& model, RobotData& data, int frame,
+void CalcOperationalSpaceModel(const RobotModel& model, const RobotData& data, int frame,
                                const Eigen::Vector3d& p_LP,
                                const Eigen::Ref<const Eigen::VectorXd>& v,
                                const OperationalSpaceOptions& options, OperationalSpaceModel& os);
@@ -111,6 +122,25 @@ void MoveReferencePoint(const OperationalSpaceModel& at_w, const Eigen::Vector3d
 void ProjectToNullSpace(const OperationalSpaceModel& os,
                         const Eigen::Ref<const Eigen::VectorXd>& tau0,
                         Eigen::Ref<Eigen::VectorXd> tau_null);
+
+// Λ0 X for a model with form_lambda = false and M = dim rows (K right-hand sides at once:
+// the solves of several vectors overlap): D U⁻ᵀ P⁻¹ U⁻¹ D X, the same damped factor as the
+// formed Λ0, so it equals lambda * X to rounding.
+template <int M, int K>
+Eigen::Matrix<double, M, K> LambdaTimes(const OperationalSpaceModel& os,
+                                        const Eigen::Matrix<double, M, K>& X) {
+  const Eigen::Map<const Eigen::Matrix<double, M, M>> F(os.lambda_factor.data());
+  const Eigen::Map<const Eigen::Matrix<double, M, 1>> d(os.lambda_scale.data());
+  Eigen::Matrix<double, M, K> Y = d.asDiagonal() * X;
+  for (int i = 1; i < M; ++i) {  // U⁻¹ (unit lower)
+    for (int k = 0; k < i; ++k) Y.row(i) -= F(i, k) * Y.row(k);
+  }
+  for (int i = 0; i < M; ++i) Y.row(i) *= F(i, i);  // P⁻¹
+  for (int i = M - 2; i >= 0; --i) {                // U⁻ᵀ
+    for (int k = i + 1; k < M; ++k) Y.row(i) -= F(k, i) * Y.row(k);
+  }
+  return d.asDiagonal() * Y;
+}
 
 // The task rows of a 6-row Jacobian or vector: all six, or (0, 1, 5) for a planar model.
 void SelectTaskRows(int dim, const Jacobian& J6, TaskJacobian& J);

@@ -16,6 +16,7 @@
 #include <string>
 #include <type_traits>
 
+#include "control/detail/unchecked_dynamics.h"
 #include "geometry/demand.h"
 
 namespace finemotion::control {
@@ -322,8 +323,8 @@ void JointSpaceModelWorld(const RobotModel& model, const Eigen::Ref<const Eigen:
     f[4] += vel[2] * Iv[3] - vel[0] * Iv[5];
     f[5] += vel[0] * Iv[4] - vel[1] * Iv[3];
   }
-  // Gravity as a motion vector: the base accelerating by −g, (0, −g).
-  const double a0[6] = {0, 0, 0, -model.gravity_W.x(), -model.gravity_W.y(), -model.gravity_W.z()};
+  // Gravity as the base's linear acceleration, −g.
+  const double a0[3] = {-model.gravity_W.x(), -model.gravity_W.y(), -model.gravity_W.z()};
   double* A = data.mass_matrix.data();
   const int ld = static_cast<int>(data.mass_matrix.rows());
   for (int i = n - 1; i >= 0; --i) {
@@ -333,9 +334,15 @@ void JointSpaceModelWorld(const RobotModel& model, const Eigen::Ref<const Eigen:
     // RNEA backward pass.
     const double* f = data.f_W[i].data();
     data.bias(i) = Dot6(S, f);
-    // Gravity: the composite's force for the acceleration (0, −g).
-    double fg[6];
-    InertiaTimes(Ic, a0, fg);
+    // Gravity: the composite's force for the acceleration (0, a), a = −g, which is
+    // (h × a, m a): InertiaTimes with ω = 0 written out (the compiler may not drop the
+    // products with zero, which are NaN for an infinite inertia).
+    const double fg[6] = {Ic[kHy] * a0[2] - Ic[kHz] * a0[1],
+                          Ic[kHz] * a0[0] - Ic[kHx] * a0[2],
+                          Ic[kHx] * a0[1] - Ic[kHy] * a0[0],
+                          Ic[kMass] * a0[0],
+                          Ic[kMass] * a0[1],
+                          Ic[kMass] * a0[2]};
     data.gravity(i) = Dot6(S, fg);
     // CRBA: the composite inertia times S, projected on S_i and each ancestor's S_j.
     double F[6];
@@ -401,6 +408,12 @@ RobotData MakeData(const RobotModel& model) {
 void CalcForwardKinematics(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                            RobotData& data) {
   CheckVector(q, model.nq, "q", model);
+  detail::ForwardKinematicsUnchecked(model, q, data);
+}
+
+void detail::ForwardKinematicsUnchecked(const RobotModel& model,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        RobotData& data) {
   FM_DEMAND(data.nv == model.nv, "RobotData was made for another model");
   data.has_world_motion = false;  // a_W, v_W belong to the previous q
   if (model.kind == RobotKind::kFreeBody) {
@@ -581,8 +594,15 @@ Vector6 CalcJacobianDotTimesV(const RobotModel& model, RobotData& data, int fram
 void CalcPointKinematics(const RobotModel& model, const RobotData& data, int frame,
                          const Eigen::Vector3d& p_LP, const Eigen::Ref<const Eigen::VectorXd>& v,
                          Jacobian& J, Vector6& jdot_v, Eigen::Vector3d& p_WP) {
-  p_WP = CheckedPoint(model, data, frame, p_LP);
   CheckVector(v, model.nv, "v", model);
+  detail::PointKinematicsUnchecked(model, data, frame, p_LP, v, J, jdot_v, p_WP);
+}
+
+void detail::PointKinematicsUnchecked(const RobotModel& model, const RobotData& data, int frame,
+                                      const Eigen::Vector3d& p_LP,
+                                      const Eigen::Ref<const Eigen::VectorXd>& v, Jacobian& J,
+                                      Vector6& jdot_v, Eigen::Vector3d& p_WP) {
+  p_WP = CheckedPoint(model, data, frame, p_LP);
   PointKinematics(model, data, model.frames[frame], p_WP, v.data(), &J, &jdot_v);
 }
 
@@ -640,7 +660,14 @@ void CalcInverseDynamics(const RobotModel& model, RobotData& data,
 void CalcJointSpaceModel(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& v, RobotData& data) {
   CheckVector(v, model.nv, "v", model);
-  CalcForwardKinematics(model, q, data);
+  CheckVector(q, model.nq, "q", model);
+  detail::JointSpaceModelUnchecked(model, q, v, data);
+}
+
+void detail::JointSpaceModelUnchecked(const RobotModel& model,
+                                      const Eigen::Ref<const Eigen::VectorXd>& q,
+                                      const Eigen::Ref<const Eigen::VectorXd>& v, RobotData& data) {
+  ForwardKinematicsUnchecked(model, q, data);
   if (model.kind == RobotKind::kFreeBody) {
     FreeMassMatrix(model, data);
     CalcBias(model, data, v);

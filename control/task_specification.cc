@@ -161,21 +161,23 @@ void CalcSelectionMatrices(const Matrix3d& S_f, const Matrix3d& S_tau, const Vec
                            const Vector3d& sigma_tau, Matrix6& omega, Matrix6& omega_tilde) {
   // Sᵀ Σ S = Σ_i σ_i s_i s_iᵀ with s_i the i-th row of S (the i-th frame axis in W): a sum of
   // rank-one projectors over the position-controlled axes. Since Sᵀ S = I, Ω̃ = Sᵀ (I − Σ) S
-  // = I − Ω, which is how it is formed: Ω + Ω̃ = I holds exactly, not to rounding.
-  auto block = [](const Matrix3d& S, const Vector3d& sigma) {
+  // = I − Ω, which is how it is formed: Ω + Ω̃ = I holds exactly, not to rounding. Each
+  // diagonal block is written once and the off-diagonal blocks zeroed once (the step runs this
+  // every period: no whole-matrix fills first).
+  auto diagonal_block = [&omega, &omega_tilde](const Matrix3d& S, const Vector3d& sigma, int at) {
     Matrix3d P = Matrix3d::Zero();
     for (int i = 0; i < 3; ++i) {
       if (sigma(i) != 0) P.noalias() += S.row(i).transpose() * S.row(i);
     }
-    return P;
+    omega.block<3, 3>(at, at) = P;
+    omega_tilde.block<3, 3>(at, at) = Matrix3d::Identity() - P;
   };
-  const Matrix3d P_f = block(S_f, sigma_f), P_tau = block(S_tau, sigma_tau);
-  omega.setZero();
-  omega_tilde.setZero();
-  omega.topLeftCorner<3, 3>() = P_f;
-  omega.bottomRightCorner<3, 3>() = P_tau;
-  omega_tilde.topLeftCorner<3, 3>() = Matrix3d::Identity() - P_f;
-  omega_tilde.bottomRightCorner<3, 3>() = Matrix3d::Identity() - P_tau;
+  diagonal_block(S_f, sigma_f, 0);
+  diagonal_block(S_tau, sigma_tau, 3);
+  omega.topRightCorner<3, 3>().setZero();
+  omega.bottomLeftCorner<3, 3>().setZero();
+  omega_tilde.topRightCorner<3, 3>().setZero();
+  omega_tilde.bottomLeftCorner<3, 3>().setZero();
 }
 
 Eigen::Matrix3d PlanarBlock(const Matrix6& m) {

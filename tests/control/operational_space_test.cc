@@ -10,6 +10,8 @@
 
 #include <Eigen/Dense>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "control/robot_dynamics.h"
 #include "control/robot_loader.h"
@@ -28,6 +30,9 @@ constexpr double kIdentityTol = 1e-9;
 // smallest pivot of the scaled Cholesky above this (far above the regularisation threshold
 // 1e-6, so every compared Λ is the exact inverse, and the dense inverses lose at most ~1e-12).
 constexpr double kWellConditionedPivot = 1e-4;
+// Two evaluations from one factor (the formed Λ0 and its solves) that differ only in the
+// order of their roundings.
+constexpr double kFactoredTol = 1e-12;
 
 double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
@@ -179,6 +184,22 @@ TEST(OperationalSpace, MovingTheDecouplingPointEqualsDirectRecomputation) {
   }
 }
 
+// Two settings of the model (`full`, `lean`) at one state and a random point of the tip link:
+// the outputs neither setting touches must come out bit-identical.
+void CalcBothAtRandomPoint(const RobotModel& model, const State& s, std::mt19937& rng,
+                           RobotData& data, OperationalSpaceModel& full,
+                           OperationalSpaceModel& lean, const std::string& name) {
+  const Eigen::Vector3d p_LO = RandomPoint(rng, model.planar);
+  CalcJointSpaceModel(model, s.q, s.v, data);
+  CalcOperationalSpaceModel(model, data, model.tip_frame, p_LO, s.v, {}, full);
+  CalcOperationalSpaceModel(model, data, model.tip_frame, p_LO, s.v, {}, lean);
+  EXPECT_EQ(full.status, lean.status) << name;
+  EXPECT_EQ(full.min_pivot, lean.min_pivot) << name;
+  EXPECT_EQ(full.J, lean.J) << name;
+  EXPECT_EQ(full.twist, lean.twist) << name;
+  EXPECT_EQ(full.jdot_v, lean.jdot_v) << name;
+}
+
 TEST(OperationalSpace, WithoutFactorsTheModelIsTheSame) {
   // keep_factors = false (the controller's setting) skips L and Y only: every other output is
   // bit-identical, and ProjectToNullSpace, which needs them, refuses the model.
@@ -189,14 +210,7 @@ TEST(OperationalSpace, WithoutFactorsTheModelIsTheSame) {
     lean.keep_factors = false;
     for (int k = 0; k < Samples(20); ++k) {
       const State s = RandomState(model, rng);
-      const Eigen::Vector3d p_LO = RandomPoint(rng, model.planar);
-      CalcJointSpaceModel(model, s.q, s.v, data);
-      CalcOperationalSpaceModel(model, data, model.tip_frame, p_LO, s.v, {}, full);
-      CalcOperationalSpaceModel(model, data, model.tip_frame, p_LO, s.v, {}, lean);
-      EXPECT_EQ(full.status, lean.status) << name;
-      EXPECT_EQ(full.min_pivot, lean.min_pivot) << name;
-      EXPECT_EQ(full.J, lean.J) << name;
-      EXPECT_EQ(full.twist, lean.twist) << name;
+      CalcBothAtRandomPoint(model, s, rng, data, full, lean, name);
       EXPECT_EQ(full.lambda, lean.lambda) << name;
       EXPECT_EQ(full.mu, lean.mu) << name;
       EXPECT_EQ(full.p, lean.p) << name;
@@ -205,6 +219,65 @@ TEST(OperationalSpace, WithoutFactorsTheModelIsTheSame) {
     VectorX out(model.nv);
     EXPECT_ANY_THROW(ProjectToNullSpace(lean, tau0, out)) << name;
   }
+}
+
+// Λ0 X through the factor (form_lambda = false) against the formed Λ0 times X, and Λ0 times
+// the kept J0 A⁻¹ (b + g) − J̇0 q̇ against μ0 + p0: the same damped factor behind both, so
+// they agree to rounding, relative to the largest entry.
+template <int M>
+void ExpectFactorGivesTheFormedModel(const OperationalSpaceModel& full,
+                                     const OperationalSpaceModel& lean, std::mt19937& rng,
+                                     const std::string& where) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix<double, M, 3> X;
+  for (int i = 0; i < M; ++i) {
+    for (int j = 0; j < 3; ++j) X(i, j) = u(rng);
+  }
+  const Eigen::Matrix<double, M, M> lambda = full.lambda;
+  const Eigen::Matrix<double, M, 3> expected = lambda * X;
+  EXPECT_LT(RelativeError(LambdaTimes<M, 3>(lean, X), expected), kFactoredTol) << where;
+  const Eigen::Matrix<double, M, 1> bias = lean.bias_acceleration;
+  const Eigen::Matrix<double, M, 1> mu_p = full.mu + full.p;
+  EXPECT_LT(RelativeError(LambdaTimes<M, 1>(lean, bias), mu_p), kFactoredTol) << where;
+}
+
+TEST(OperationalSpace, FactoredLambdaEqualsTheFormedModel) {
+  // form_lambda = false (the controller's setting) keeps the factor instead of Λ0, μ0, p0:
+  // every other output is bit-identical and LambdaTimes gives what the formed model gives,
+  // at random states and on sweeps into the singularities (where the damped factor acts).
+  std::mt19937 rng(77);
+  struct Sweep {
+    const char* robot;
+    int joint;  // driven toward 0, where the arm is singular
+  };
+  const Sweep sweeps[] = {{"puma560", 4}, {"planar3r", 1}, {"arm7", 3}};
+  int near_singular = 0;
+  for (const auto& [name, model] : test_support::AllModels()) {
+    RobotData data = MakeData(model);
+    OperationalSpaceModel full = MakeOperationalSpaceModel(model), lean = full;
+    full.keep_factors = lean.keep_factors = false;
+    lean.form_lambda = false;
+    std::vector<State> states;
+    for (int k = 0; k < Samples(50); ++k) states.push_back(RandomState(model, rng));
+    for (const Sweep& sweep : sweeps) {
+      if (name != sweep.robot) continue;
+      State s = RandomState(model, rng);
+      for (double x = 0.2; x > 1e-9; x *= 0.8) {
+        s.q(sweep.joint) = x;
+        states.push_back(s);
+      }
+    }
+    for (const State& s : states) {
+      CalcBothAtRandomPoint(model, s, rng, data, full, lean, name);
+      if (full.status == OperationalSpaceStatus::kNearSingular) ++near_singular;
+      if (full.dim == 6) {
+        ExpectFactorGivesTheFormedModel<6>(full, lean, rng, name);
+      } else {
+        ExpectFactorGivesTheFormedModel<3>(full, lean, rng, name);
+      }
+    }
+  }
+  EXPECT_GT(near_singular, 10);  // the sweeps reach the damped factor
 }
 
 TEST(OperationalSpace, NullSpaceTorqueProducesNoTaskAcceleration) {
