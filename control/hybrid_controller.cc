@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "control/detail/unchecked_dynamics.h"
 #include "geometry/demand.h"
 
 namespace finemotion::control {
@@ -15,14 +16,32 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 constexpr double kRotationTol = 1e-9;  // as for task frames: nine typed digits
+// Below this cos θ (θ above 120°) the orientation error leaves the skew-part formula for the
+// quaternion route: there sin θ < 0.87 and θ / sin θ grows without bound toward π, so the
+// skew part's rounding would no longer stay within a few ε of φ.
+constexpr double kLogMapMinCos = -0.5;
 
 // x − x_d for the orientation: the rotation vector φ of R_WL R_WLdᵀ (the log map), in W,
 // so that R_WL = exp([φ]×) R_WLd. It is exact at any angle below π and, for small errors,
 // equals ½ Σ_i r_di × r_i (r_i, r_di the columns of R_WL, R_WLd), the instantaneous rotation
 // eqs. 12–15 work with; its rate is ω − ω_d to first order.
+//
+// Straight from R = R_WL R_WLdᵀ: its skew part is sin θ times the axis and its trace 1 + 2 cos θ,
+// so φ = θ / sin θ · vee(R − Rᵀ) / 2 with θ = atan2(sin θ, cos θ), one root and one atan2
+// (Eigen's AngleAxis goes through a quaternion, with branches and a second root). Near π the
+// skew part vanishes and loses its relative precision; there the quaternion route, which
+// reads the axis from the symmetric part, takes over.
 Vector3d OrientationError(const Matrix3d& R_WL, const Matrix3d& R_WLd) {
-  const Eigen::AngleAxisd aa(Matrix3d(R_WL * R_WLd.transpose()));
-  return aa.angle() * aa.axis();
+  const Matrix3d R = R_WL * R_WLd.transpose();
+  const Vector3d w(0.5 * (R(2, 1) - R(1, 2)), 0.5 * (R(0, 2) - R(2, 0)), 0.5 * (R(1, 0) - R(0, 1)));
+  const double cos_angle = 0.5 * (R.trace() - 1);
+  if (cos_angle < kLogMapMinCos) {
+    const Eigen::AngleAxisd aa(R);
+    return aa.angle() * aa.axis();
+  }
+  const double sin_angle = w.norm();
+  if (sin_angle == 0) return Vector3d::Zero();  // θ = 0 (θ = π is in the branch above)
+  return (std::atan2(sin_angle, cos_angle) / sin_angle) * w;
 }
 
 // Clips the norm of x to limit; true if it did.
@@ -47,12 +66,13 @@ Vec<M> Rows(const Vector6& x) {
   }
 }
 
+// A reference for the spatial rows (a 6 × 6 copy is a slow `rep movs`), a copy for planar.
 template <int M>
-Mat<M> Rows(const Matrix6& x) {
+decltype(auto) Rows(const Matrix6& x) {
   if constexpr (M == 6) {
-    return x;
+    return (x);
   } else {
-    return PlanarBlock(x);
+    return Mat<M>(PlanarBlock(x));
   }
 }
 
@@ -136,6 +156,10 @@ HybridController::HybridController(RobotModel model_estimate, HybridControllerOp
   data_ = MakeData(model_);
   os_ = MakeOperationalSpaceModel(model_);
   os_.keep_factors = false;  // the null-space posture goes through Λ J0 q̈0, not L
+  os_.form_lambda = false;   // the law needs Λ0 only times vectors (ComputeCommand)
+  published_os_ = MakeOperationalSpaceModel(model_);
+  published_os_.keep_factors = false;
+  step_v_.setZero(model_.nv);
   tau_.setZero(model_.nv);
   last_safe_tau_.setZero(model_.nv);
   scratch_.setZero(model_.nv);
@@ -166,7 +190,9 @@ int HybridController::CheckOptions(const HybridControllerOptions& options) const
 }
 
 void HybridController::SetOptions(HybridControllerOptions options) {
-  frame_ = CheckOptions(options);
+  const int frame = CheckOptions(options);
+  operational_space();  // the last Step's model, formed with the frame and options it ran with
+  frame_ = frame;
   options_ = std::move(options);
 }
 
@@ -196,22 +222,48 @@ const HybridStepSummary& HybridController::Hold(HybridFault fault,
 
 template <int M>
 void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_star_a,
-                                      const Vector6& f_star_s) {
-  const Mat<M> lambda = os_.lambda;
-  const Mat<M> omega = Rows<M>(setpoint_.omega);
-  const Mat<M> omega_tilde = Rows<M>(setpoint_.omega_tilde);
-  const Vec<M> fm = Rows<M>(f_star_m);
-  const Vec<M> fa = Rows<M>(f_star_a);
-  const Vec<M> fs = Rows<M>(f_star_s);
-  const Vec<M> mu = os_.mu;
-  const Vec<M> p = os_.p;
-  // Eq. 14 as written: F = Λ Ω F*_m + Ω̃ F*_a + Ω̃ Λ F*_s + μ + p.
-  const Vec<M> F = lambda * (omega * fm) + omega_tilde * (fa + lambda * fs) + mu + p;
+                                      const Vector6& f_star_s, const VectorX* qdd0) {
+  const auto& omega = Rows<M>(setpoint_.omega);
+  const auto& omega_tilde = Rows<M>(setpoint_.omega_tilde);
+  // J0 has exactly M rows: a fixed-row view reads its columns without runtime strides (a
+  // product with the dynamic-row TaskJacobian would loop coefficient by coefficient).
+  const int n = os_.nv;
+  const Eigen::Map<const Eigen::Matrix<double, M, Eigen::Dynamic>> J(os_.J.data(), M, n);
+  // Eq. 14 as written, F = Λ Ω F*_m + Ω̃ F*_a + Ω̃ Λ F*_s + μ + p, with μ + p = Λ (J0 A⁻¹ (b + g)
+  // − J̇0 q̇): Λ0 (factored, os_.form_lambda = false) times three vectors in one pass of
+  // solves — Ω F*_m + J0 A⁻¹ (b + g) − J̇0 q̇, F*_s, and J0 q̈0 for the posture below.
+  Eigen::Matrix<double, M, 3> X;
+  X.col(0) = omega * Rows<M>(f_star_m) + Vec<M>(os_.bias_acceleration);
+  X.col(1) = Rows<M>(f_star_s);
+  Vec<M> jq = Vec<M>::Zero();
+  if (qdd0 != nullptr) {
+    for (int j = 0; j < n; ++j) jq += J.col(j) * (*qdd0)(j);
+  }
+  X.col(2) = jq;
+  const Eigen::Matrix<double, M, 3> LX = LambdaTimes<M, 3>(os_, X);
+  const Vec<M> F = LX.col(0) + omega_tilde * (Rows<M>(f_star_a) + LX.col(1));
   summary_.command = F;
-  // Eq. 16, Γ = J0ᵀ F, one fixed-size dot per joint: J0 has exactly M rows (a product with
-  // the dynamic-row TaskJacobian would loop coefficient by coefficient).
-  const Eigen::Map<const Eigen::Matrix<double, M, Eigen::Dynamic>> J(os_.J.data(), M, os_.nv);
-  for (int j = 0; j < os_.nv; ++j) tau_(j) = J.col(j).dot(F);
+  // Eq. 16, Γ = J0ᵀ F, one fixed-size dot per joint.
+  if (qdd0 == nullptr) {
+    for (int j = 0; j < n; ++j) tau_(j) = J.col(j).dot(F);
+    return;
+  }
+  // Plus (I − J0ᵀ J̄ᵀ) Γ0 with Γ0 = A q̈0: J̄ᵀ Γ0 = Λ J0 A⁻¹ A q̈0 = Λ J0 q̈0, so
+  // Γ = J0ᵀ (F − Λ J0 q̈0) + A q̈0 (the projection of ProjectToNullSpace, no triangular solve).
+  const Vec<M> F_net = F - LX.col(2);
+  scratch_.noalias() = data_.mass_matrix.lazyProduct(*qdd0);
+  for (int j = 0; j < n; ++j) tau_(j) = J.col(j).dot(F_net) + scratch_(j);
+}
+
+const OperationalSpaceModel& HybridController::operational_space() const {
+  if (!published_os_current_) {
+    // The same evaluation with Λ0, μ0 and p0 formed, from the last Step's joint-space model,
+    // q̇ and O.
+    detail::OperationalSpaceModelUnchecked(model_, data_, frame_, setpoint_.p_LO, step_v_,
+                                           options_.operational_space, published_os_);
+    published_os_current_ = true;
+  }
+  return published_os_;
 }
 
 const HybridStepSummary& HybridController::Step(double t,
@@ -232,13 +284,17 @@ const HybridStepSummary& HybridController::Step(double t,
   }
   const HybridControllerOptions& o = options_;
 
-  CalcJointSpaceModel(model_, q, v, data_);
+  // q and q̇ are checked above: the unchecked entry points skip checking them again.
+  detail::JointSpaceModelUnchecked(model_, q, v, data_);
   const Eigen::Isometry3d X_WL = CalcLinkPose(model_, data_, frame_);
   EvaluateTask(task_, t, X_WL, setpoint_);
   // Straight at O: O is known (from the pose) before the task-space model is needed, and
   // J0 at O costs what J0 at any other point costs, so evaluating at a fixed W and moving
   // by eqs. 17–18 (MoveReferencePoint) would only add the move.
-  CalcOperationalSpaceModel(model_, data_, frame_, setpoint_.p_LO, v, o.operational_space, os_);
+  detail::OperationalSpaceModelUnchecked(model_, data_, frame_, setpoint_.p_LO, v,
+                                         o.operational_space, os_);
+  step_v_ = v;
+  published_os_current_ = false;
   if (os_.status == OperationalSpaceStatus::kMassMatrixSingular) {
     return Hold(HybridFault::kMassMatrixSingular, tau);
   }
@@ -321,35 +377,18 @@ const HybridStepSummary& HybridController::Step(double t,
   Vector6 f_star_s;
   f_star_s << -o.kvf_force * xdot.head<3>(), -o.kvf_moment * xdot.tail<3>();
 
-  if (os_.dim == 6) {
-    ComputeCommand<6>(f_star_m, f_star_a, f_star_s);
-  } else {
-    ComputeCommand<3>(f_star_m, f_star_a, f_star_s);
-  }
-
-  // The posture of a redundant arm, in the null space of the task.
-  if (model_.kind == RobotKind::kTree && model_.nv > os_.dim &&
-      (o.posture_kv > 0 || (o.posture_kp > 0 && o.posture.size() != 0))) {
-    VectorX qdd0 = -o.posture_kv * v;
+  // The posture of a redundant arm, in the null space of the task (ComputeCommand).
+  VectorX qdd0;
+  const bool posture = model_.kind == RobotKind::kTree && model_.nv > os_.dim &&
+                       (o.posture_kv > 0 || (o.posture_kp > 0 && o.posture.size() != 0));
+  if (posture) {
+    qdd0 = -o.posture_kv * v;
     if (o.posture.size() != 0) qdd0.noalias() -= o.posture_kp * (q - o.posture);
-    // (I − J0ᵀ J̄ᵀ) Γ0 with Γ0 = A q̈0: J̄ᵀ Γ0 = Λ J0 A⁻¹ A q̈0 = Λ J0 q̈0, so the projection
-    // of ProjectToNullSpace needs no triangular solve here.
-    // With fixed-size task rows (as in ComputeCommand).
-    auto add_projection = [&]<int M>() {
-      const int n = model_.nv;
-      const Eigen::Map<const Eigen::Matrix<double, M, Eigen::Dynamic>> J(os_.J.data(), M, n);
-      const Eigen::Map<const Mat<M>> lambda(os_.lambda.data());
-      Vec<M> jq = Vec<M>::Zero();
-      for (int j = 0; j < n; ++j) jq += J.col(j) * qdd0(j);
-      const Vec<M> task = lambda * jq;
-      scratch_.noalias() = data_.mass_matrix.lazyProduct(qdd0);
-      for (int j = 0; j < n; ++j) tau_(j) += scratch_(j) - J.col(j).dot(task);
-    };
-    if (os_.dim == 6) {
-      add_projection.template operator()<6>();
-    } else {
-      add_projection.template operator()<3>();
-    }
+  }
+  if (os_.dim == 6) {
+    ComputeCommand<6>(f_star_m, f_star_a, f_star_s, posture ? &qdd0 : nullptr);
+  } else {
+    ComputeCommand<3>(f_star_m, f_star_a, f_star_s, posture ? &qdd0 : nullptr);
   }
 
   summary_.torque_saturated = false;

@@ -124,14 +124,20 @@ class HybridController {
   const RobotModel& model() const { return model_; }
   const HybridControllerOptions& options() const { return options_; }
   const TaskSpecification& task() const { return task_; }
-  // The operational-space model at O and the set-point of the last Step.
-  const OperationalSpaceModel& operational_space() const { return os_; }
+  // The operational-space model at O and the set-point of the last Step. Step itself keeps
+  // Λ0 factored (OperationalSpaceModel::form_lambda = false); the first call after a Step
+  // forms the whole model (Λ0, μ0, p0) from that Step's joint-space model, off the real-time
+  // path: not for concurrent calls, and the reference stays valid until the next call.
+  const OperationalSpaceModel& operational_space() const;
   const TaskSetpoint& setpoint() const { return setpoint_; }
   const RobotData& data() const { return data_; }
 
  private:
   template <int M>
-  void ComputeCommand(const Vector6& f_star_m, const Vector6& f_star_a, const Vector6& f_star_s);
+  // F (eq. 14) into summary_.command and Γ (eq. 16) into tau_, plus the null-space posture
+  // torque for q̈0 when it is given.
+  void ComputeCommand(const Vector6& f_star_m, const Vector6& f_star_a, const Vector6& f_star_s,
+                      const VectorX* qdd0);
   const HybridStepSummary& Hold(HybridFault fault, Eigen::Ref<Eigen::VectorXd> tau);
   // Validates `options` against the model; returns the controlled frame's index.
   int CheckOptions(const HybridControllerOptions& options) const;
@@ -142,7 +148,11 @@ class HybridController {
   TaskSpecification task_;
   bool has_task_ = false;
   RobotData data_;
-  OperationalSpaceModel os_;  // computed at W, then moved to O
+  OperationalSpaceModel os_;  // at O, Λ0 factored (form_lambda = false)
+  // operational_space(): the formed model of the last Step, computed when first asked for.
+  mutable OperationalSpaceModel published_os_;
+  mutable bool published_os_current_ = false;
+  VectorX step_v_;  // the last Step's q̇
   TaskSetpoint setpoint_;
   Vector6 integral_ = Vector6::Zero();  // ∫ Ω̃ (w_D − w_s) dt (N s, N m s)
   VectorX tau_;                         // this step's command

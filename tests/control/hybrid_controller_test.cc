@@ -11,6 +11,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <random>
+#include <string>
 
 #include "control/robot_dynamics.h"
 #include "control/robot_loader.h"
@@ -343,6 +345,98 @@ TEST(HybridController, RedundantArmPostureDoesNotDisturbTheTask) {
   }
   EXPECT_LT((task_acc[1] - task_acc[0]).cwiseAbs().maxCoeff(),
             1e-9 * std::max(1.0, task_acc[0].cwiseAbs().maxCoeff()));
+}
+
+TEST(HybridController, StepEqualsTheLawWrittenWithTheFormedModel) {
+  // Step applies Λ0 through its factor (OperationalSpaceModel::form_lambda = false);
+  // eq. 14 and the null-space posture written here with the formed Λ0, μ0, p0 that
+  // operational_space() publishes give the same Γ to rounding, at random states and on a sweep
+  // into the PUMA wrist singularity (the damped factor). No integral or proportional wrench
+  // feedback, so F*_a = w_D and every term is read from the published model and set-point.
+  constexpr double kSameLawTol = 1e-12;  // one factor, two orders of the roundings
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> angle(-2.5, 2.5), rate(-1.0, 1.0);
+  int near_singular = 0;
+  for (const char* robot : {"puma560", "arm7", "planar3r", "free", "free2d"}) {
+    const RobotModel model = LoadRobot(robot);
+    HybridControllerOptions options;
+    options.force_ki = options.moment_ki = 0;
+    if (model.kind == RobotKind::kTree) {
+      options.posture = VectorX::Constant(model.nq, 0.1);
+      options.posture_kp = 10;
+    }
+    HybridController controller(model, options);
+    TaskSpecification task;
+    task.reference_point.p_LO0 = Eigen::Vector3d(0.01, 0.02, model.planar ? 0.0 : 0.05);
+    task.force_frame.kind = FrameRule::Kind::kObjectFixed;
+    task.sigma_f = Eigen::Vector3d(1, 0, 1);
+    task.sigma_tau = Eigen::Vector3d(1, 1, model.planar ? 1 : 0);
+    task.position.start = Eigen::Vector3d(0.3, 0.1, model.planar ? 0.0 : 0.4);
+    task.force.start = Eigen::Vector3d(0, 2, 0);
+    controller.SetTask(task);
+    for (int k = 0; k < 60; ++k) {
+      Eigen::VectorXd q(model.nq), v(model.nv), tau(model.nv);
+      for (int i = 0; i < model.nq; ++i) q(i) = angle(rng);
+      if (model.kind == RobotKind::kFreeBody) q.tail<4>().normalize();
+      for (int i = 0; i < model.nv; ++i) v(i) = rate(rng);
+      if (std::string(robot) == "puma560" && k >= 30) q(4) = std::pow(0.6, k - 30);
+      const HybridStepSummary& s = controller.Step(k * 1e-3, q, v, Vector6::Zero(), tau);
+      ASSERT_EQ(s.fault, HybridFault::kNone) << robot;
+      if (s.near_singular) ++near_singular;
+      const OperationalSpaceModel& os = controller.operational_space();
+      const TaskSetpoint& sp = controller.setpoint();
+      // The rotation error against Eigen's log map (through a quaternion): random poses
+      // reach every angle up to π, on both sides of the controller's switch at 120°.
+      const Eigen::Matrix3d R_WL = CalcLinkPose(model, controller.data(), model.tip_frame).linear();
+      const Eigen::AngleAxisd log(Eigen::Matrix3d(R_WL * sp.R_WLd.transpose()));
+      EXPECT_LT((s.pose_error.tail<3>() - log.angle() * log.axis()).norm(), kSameLawTol)
+          << robot << " " << k;
+      const int m = os.dim;
+      auto rows = [m](const Vector6& x) -> Eigen::VectorXd {
+        if (m == 6) return x;
+        return Eigen::Vector3d(x(0), x(1), x(5));
+      };
+      auto block = [m](const Matrix6& x) -> Eigen::MatrixXd {
+        if (m == 6) return x;
+        return PlanarBlock(x);
+      };
+      Vector6 xdot = Vector6::Zero();
+      if (m == 6) {
+        xdot = os.twist;
+      } else {
+        xdot << os.twist(0), os.twist(1), 0, 0, 0, os.twist(2);
+      }
+      Vector6 fm, fa, fs;
+      fm << sp.position.acceleration - options.kp_position * s.pose_error.head<3>() -
+                options.kv_position * (xdot.head<3>() - sp.position.rate),
+          sp.alpha_d - options.kp_orientation * s.pose_error.tail<3>() -
+              options.kv_orientation * (xdot.tail<3>() - sp.w_d);
+      fa << sp.f_D, sp.m_D;
+      fs << -options.kvf_force * xdot.head<3>(), -options.kvf_moment * xdot.tail<3>();
+      const Eigen::MatrixXd lambda = os.lambda, J = os.J;
+      const Eigen::VectorXd F = lambda * (block(sp.omega) * rows(fm)) +
+                                block(sp.omega_tilde) * (rows(fa) + lambda * rows(fs)) +
+                                Eigen::VectorXd(os.mu) + Eigen::VectorXd(os.p);
+      Eigen::VectorXd expected = J.transpose() * F;
+      // Rounding in Γ is relative to the sizes of its terms, not to Γ: near a singularity a
+      // large F along the direction J0ᵀ nearly annihilates gives a small Γ.
+      Eigen::VectorXd terms = J.cwiseAbs().transpose() * F.cwiseAbs();
+      if (model.kind == RobotKind::kTree && model.nv > m) {
+        const Eigen::VectorXd qdd0 =
+            -options.posture_kv * v - options.posture_kp * (q - Eigen::VectorXd(options.posture));
+        const Eigen::MatrixXd A = controller.data().mass_matrix;
+        const Eigen::VectorXd task = lambda * (J * qdd0);
+        expected += A * qdd0 - J.transpose() * task;
+        terms += A.cwiseAbs() * qdd0.cwiseAbs() + J.cwiseAbs().transpose() * task.cwiseAbs();
+      }
+      const double scale = std::max(1.0, terms.maxCoeff());
+      EXPECT_LT((tau - expected).cwiseAbs().maxCoeff() / scale, kSameLawTol) << robot << " " << k;
+      EXPECT_LT((s.command - F).cwiseAbs().maxCoeff() / std::max(1.0, F.cwiseAbs().maxCoeff()),
+                kSameLawTol)
+          << robot << " " << k;
+    }
+  }
+  EXPECT_GT(near_singular, 5);  // the sweep reaches the damped factor
 }
 
 TEST(HybridController, InvalidOptionsAndInputsThrow) {
