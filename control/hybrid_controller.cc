@@ -232,7 +232,9 @@ void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_
   // Eq. 14 as written, F = Λ Ω F*_m + Ω̃ F*_a + Ω̃ Λ F*_s + μ + p, with μ + p = Λ (J0 A⁻¹ (b + g)
   // − J̇0 q̇): Λ0 (factored, os_.form_lambda = false) times three vectors in one pass of
   // solves — Ω F*_m + J0 A⁻¹ (b + g) − J̇0 q̇, F*_s, and J0 q̈0 for the posture below.
-  Eigen::Matrix<double, M, 3> X;
+  // Row-major with a fourth, zero column: each row of the solves is two packets.
+  using RightHandSides = Eigen::Matrix<double, M, 4, Eigen::RowMajor>;
+  RightHandSides X;
   X.col(0) = omega * Rows<M>(f_star_m) + Vec<M>(os_.bias_acceleration);
   X.col(1) = Rows<M>(f_star_s);
   Vec<M> jq = Vec<M>::Zero();
@@ -240,7 +242,8 @@ void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_
     for (int j = 0; j < n; ++j) jq += J.col(j) * (*qdd0)(j);
   }
   X.col(2) = jq;
-  const Eigen::Matrix<double, M, 3> LX = LambdaTimes<M, 3>(os_, X);
+  X.col(3).setZero();
+  const RightHandSides LX = LambdaTimes(os_, X);
   const Vec<M> F = LX.col(0) + omega_tilde * (Rows<M>(f_star_a) + LX.col(1));
   summary_.command = F;
   // Eq. 16, Γ = J0ᵀ F, one fixed-size dot per joint.

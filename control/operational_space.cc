@@ -140,13 +140,13 @@ bool FactorMassMatrix(const MatrixX& A, MassFactor& f, bool keep_l, MatrixX& L) 
       for (int i = c; i < n; ++i) wc[i] -= wj[i] * u;
     }
   }
+  if (!keep_l) return true;  // the square roots are for L and Y only
   // The square roots after the chain: independent of each other, they overlap (and do not
   // hold the divide unit, which they share, while the next pivot waits for its division).
   for (int i = 0; i < n; ++i) {
     f.sqrt_d[i] = std::sqrt(f.sqrt_d[i]);
     f.inv_sqrt_d[i] = f.sqrt_d[i] * f.inv_d[i];
   }
-  if (!keep_l) return true;
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < j; ++i) L(i, j) = 0;
     L(j, j) = f.sqrt_d[j];
@@ -155,18 +155,20 @@ bool FactorMassMatrix(const MatrixX& A, MassFactor& f, bool keep_l, MatrixX& L) 
   return true;
 }
 
-// One row y of Y = L⁻¹ [J0ᵀ extra…] (M + E entries) into the M × (M + E) Gram matrix
-// G = YᵀY (J0 A⁻¹ J0ᵀ, then J0 A⁻¹ b, …). Whole columns: a column-major rank-1 update runs in
-// packets, so the full block costs less than its lower triangle alone would (which is all the
-// scaling and the factorisation below read). The first row assigns rather than adds: Eigen
-// fills a Zero() one scalar at a time, which costs as much as a rank-1 update here.
+// One row z of Z = U⁻¹ [J0ᵀ extra…] (M + E entries), with u = its first M entries over the
+// pivot d_i, into the M × (M + E) Gram matrix G = Zᵀ D⁻¹ Z = YᵀY (J0 A⁻¹ J0ᵀ, then
+// J0 A⁻¹ b, …). Whole columns: a column-major rank-1 update runs in packets, so the full block
+// costs less than its lower triangle alone would (which is all the scaling and the
+// factorisation below read). The first row assigns rather than adds: Eigen fills a Zero() one
+// scalar at a time, which costs as much as a rank-1 update here.
 template <int M, int E>
-EIGEN_STRONG_INLINE void AddGramRow(const Eigen::Matrix<double, 1, M + E>& y, bool first,
+EIGEN_STRONG_INLINE void AddGramRow(const Eigen::Matrix<double, 1, M>& u,
+                                    const Eigen::Matrix<double, 1, M + E>& z, bool first,
                                     Eigen::Matrix<double, M, M + E>& G) {
   if (first) {
-    G.noalias() = y.template head<M>().transpose() * y;
+    G.noalias() = u.transpose() * z;
   } else {
-    G.noalias() += y.template head<M>().transpose() * y;
+    G.noalias() += u.transpose() * z;
   }
 }
 
@@ -181,8 +183,9 @@ void CalcTaskModel(const MassFactor& f, const VectorX& b, const VectorX& g,
   // J0 has exactly M rows: a fixed-row view reads its columns without runtime strides.
   const Eigen::Map<const Eigen::Matrix<double, M, Eigen::Dynamic>> J(os.J.data(), M, n);
   // Z = U⁻¹ [J0ᵀ  b  g] (or [J0ᵀ  b + g]) by forward substitution, row by row (rows are
-  // short: M + E, fixed size), then Y = D^-½ Z = L⁻¹ [J0ᵀ b g]. Its Gram matrix YᵀY holds
-  // J0 A⁻¹ J0ᵀ, J0 A⁻¹ b and J0 A⁻¹ g (one rank-1 update per row, AddGramRow).
+  // short: M + E, fixed size). With Y = D^-½ Z = L⁻¹ [J0ᵀ b g], the Gram matrix
+  // YᵀY = Zᵀ D⁻¹ Z holds J0 A⁻¹ J0ᵀ, J0 A⁻¹ b and J0 A⁻¹ g (one rank-1 update per row,
+  // AddGramRow); Y itself, which needs the pivots' square roots, only when it is kept.
   constexpr int E = kFormLambda ? 2 : 1;
   using Row = Eigen::Matrix<double, 1, M + E>;
   Eigen::Matrix<double, kMaxDof, M + E, Eigen::RowMajor> Z;
@@ -202,9 +205,9 @@ void CalcTaskModel(const MassFactor& f, const VectorX& b, const VectorX& g,
     const double* Ui = f.U[i];
     for (int k = 0; k < i; ++k) row -= Ui[k] * Z.row(k);
     Z.row(i) = row;
-    const Row y = row * f.inv_sqrt_d[i];
-    if (keep_y) os.Y.row(i) = y.template head<M>();
-    AddGramRow<M, E>(y, i == 0, G);
+    if (keep_y) os.Y.row(i) = row.template head<M>() * f.inv_sqrt_d[i];
+    const Eigen::Matrix<double, 1, M> u = row.template head<M>() * f.inv_d[i];
+    AddGramRow<M, E>(u, row, i == 0, G);
   }
   // Jacobi scaling: C = D Λ⁻¹ D with a unit diagonal.
   double max_diag = 0;

@@ -124,14 +124,15 @@ void ProjectToNullSpace(const OperationalSpaceModel& os,
                         Eigen::Ref<Eigen::VectorXd> tau_null);
 
 // Λ0 X for a model with form_lambda = false and M = dim rows (K right-hand sides at once:
-// the solves of several vectors overlap): D U⁻ᵀ P⁻¹ U⁻¹ D X, the same damped factor as the
-// formed Λ0, so it equals lambda * X to rounding.
-template <int M, int K>
-Eigen::Matrix<double, M, K> LambdaTimes(const OperationalSpaceModel& os,
-                                        const Eigen::Matrix<double, M, K>& X) {
+// the solves of several vectors overlap; row-major X with K = 4 runs them in packets):
+// D U⁻ᵀ P⁻¹ U⁻¹ D X, the same damped factor as the formed Λ0, so it equals lambda * X to
+// rounding.
+template <int M, int K, int Options>
+Eigen::Matrix<double, M, K, Options> LambdaTimes(const OperationalSpaceModel& os,
+                                                 const Eigen::Matrix<double, M, K, Options>& X) {
   const Eigen::Map<const Eigen::Matrix<double, M, M>> F(os.lambda_factor.data());
   const Eigen::Map<const Eigen::Matrix<double, M, 1>> d(os.lambda_scale.data());
-  Eigen::Matrix<double, M, K> Y = d.asDiagonal() * X;
+  Eigen::Matrix<double, M, K, Options> Y = d.asDiagonal() * X;
   for (int i = 1; i < M; ++i) {  // U⁻¹ (unit lower)
     for (int k = 0; k < i; ++k) Y.row(i) -= F(i, k) * Y.row(k);
   }

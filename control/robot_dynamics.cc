@@ -462,10 +462,11 @@ Eigen::Isometry3d CalcLinkPose(const RobotModel& model, const RobotData& data, i
   X_WL.translation() = link.p_BL;
   if (link.body >= 0) {
     DemandKinematics(data);
-    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-    X_WB.linear() = data.R_WB[link.body];
-    X_WB.translation() = data.p_WB[link.body];
-    X_WL = X_WB * X_WL;
+    // X_WB X_BL by its blocks (an Isometry product is a call to a 4 × 4 kernel).
+    const Matrix3d& R_WB = data.R_WB[link.body];
+    X_WL.linear().noalias() = R_WB * link.R_BL;
+    X_WL.translation().noalias() = R_WB * link.p_BL;
+    X_WL.translation() += data.p_WB[link.body];
   }
   return X_WL;
 }

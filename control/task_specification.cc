@@ -249,7 +249,11 @@ void EvaluateTask(const TaskSpecification& spec, double t, const Eigen::Isometry
                         out.omega_tilde);
   out.position = EvaluateTrajectory(spec.position, t);
   const VectorSample r = EvaluateTrajectory(spec.orientation.rotation, t);
-  out.R_WLd = RotationVector(r.value) * spec.orientation.R_WL_start;
+  if (r.value.isZero(0)) {
+    out.R_WLd = spec.orientation.R_WL_start;  // what I · R_WL_start gives, without the product
+  } else {
+    out.R_WLd = RotationVector(r.value) * spec.orientation.R_WL_start;
+  }
   out.w_d = r.rate;  // the rotation vector keeps its direction: ω = ṙ, α = r̈
   out.alpha_d = r.acceleration;
   out.f_D = EvaluateTrajectory(spec.force, t).value;

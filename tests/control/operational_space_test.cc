@@ -235,10 +235,10 @@ void ExpectFactorGivesTheFormedModel(const OperationalSpaceModel& full,
   }
   const Eigen::Matrix<double, M, M> lambda = full.lambda;
   const Eigen::Matrix<double, M, 3> expected = lambda * X;
-  EXPECT_LT(RelativeError(LambdaTimes<M, 3>(lean, X), expected), kFactoredTol) << where;
+  EXPECT_LT(RelativeError(LambdaTimes(lean, X), expected), kFactoredTol) << where;
   const Eigen::Matrix<double, M, 1> bias = lean.bias_acceleration;
   const Eigen::Matrix<double, M, 1> mu_p = full.mu + full.p;
-  EXPECT_LT(RelativeError(LambdaTimes<M, 1>(lean, bias), mu_p), kFactoredTol) << where;
+  EXPECT_LT(RelativeError(LambdaTimes(lean, bias), mu_p), kFactoredTol) << where;
 }
 
 TEST(OperationalSpace, FactoredLambdaEqualsTheFormedModel) {
