@@ -44,6 +44,11 @@ Vector3d OrientationError(const Matrix3d& R_WL, const Matrix3d& R_WLd) {
   return (std::atan2(sin_angle, cos_angle) / sin_angle) * w;
 }
 
+// True when the sensor frame S is L itself (R_LS = I, p_LS = 0 exactly).
+bool SensorAtLink(const HybridControllerOptions& o) {
+  return o.R_LS == Matrix3d::Identity() && o.p_LS == Vector3d::Zero();
+}
+
 // Clips the norm of x to limit; true if it did.
 bool ClipNorm(Eigen::Ref<Vector3d> x, double limit) {
   const double n = x.norm();
@@ -73,6 +78,20 @@ decltype(auto) Rows(const Matrix6& x) {
     return (x);
   } else {
     return Mat<M>(PlanarBlock(x));
+  }
+}
+
+// Ω x for a selection matrix of eqs. 3–4: Ω is block-diagonal (force and moment blocks, the
+// off-diagonal blocks exactly zero), so two 3 × 3 products give exactly the 6 × 6 product.
+template <int M>
+Vec<M> SelectionTimes(const Matrix6& omega, const Vec<M>& x) {
+  if constexpr (M == 6) {
+    Vec<M> out;
+    out.template head<3>().noalias() = omega.topLeftCorner<3, 3>() * x.template head<3>();
+    out.template tail<3>().noalias() = omega.bottomRightCorner<3, 3>() * x.template tail<3>();
+    return out;
+  } else {
+    return PlanarBlock(omega) * x;
   }
 }
 
@@ -153,6 +172,7 @@ HybridController::HybridController(RobotModel model_estimate, HybridControllerOp
                                 std::to_string(model_.nv) + " velocities (1 to kMaxDof)");
   }
   frame_ = CheckOptions(options_);
+  sensor_at_link_ = SensorAtLink(options_);
   data_ = MakeData(model_);
   os_ = MakeOperationalSpaceModel(model_);
   os_.keep_factors = false;  // the null-space posture goes through Λ J0 q̈0, not L
@@ -193,6 +213,7 @@ void HybridController::SetOptions(HybridControllerOptions options) {
   const int frame = CheckOptions(options);
   operational_space();  // the last Step's model, formed with the frame and options it ran with
   frame_ = frame;
+  sensor_at_link_ = SensorAtLink(options);
   options_ = std::move(options);
 }
 
@@ -223,8 +244,6 @@ const HybridStepSummary& HybridController::Hold(HybridFault fault,
 template <int M>
 void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_star_a,
                                       const Vector6& f_star_s, const VectorX* qdd0) {
-  const auto& omega = Rows<M>(setpoint_.omega);
-  const auto& omega_tilde = Rows<M>(setpoint_.omega_tilde);
   // J0 has exactly M rows: a fixed-row view reads its columns without runtime strides (a
   // product with the dynamic-row TaskJacobian would loop coefficient by coefficient).
   const int n = os_.nv;
@@ -235,7 +254,7 @@ void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_
   // Row-major with a fourth, zero column: each row of the solves is two packets.
   using RightHandSides = Eigen::Matrix<double, M, 4, Eigen::RowMajor>;
   RightHandSides X;
-  X.col(0) = omega * Rows<M>(f_star_m) + Vec<M>(os_.bias_acceleration);
+  X.col(0) = SelectionTimes<M>(setpoint_.omega, Rows<M>(f_star_m)) + Vec<M>(os_.bias_acceleration);
   X.col(1) = Rows<M>(f_star_s);
   Vec<M> jq = Vec<M>::Zero();
   if (qdd0 != nullptr) {
@@ -244,7 +263,8 @@ void HybridController::ComputeCommand(const Vector6& f_star_m, const Vector6& f_
   X.col(2) = jq;
   X.col(3).setZero();
   const RightHandSides LX = LambdaTimes(os_, X);
-  const Vec<M> F = LX.col(0) + omega_tilde * (Rows<M>(f_star_a) + LX.col(1));
+  const Vec<M> F =
+      LX.col(0) + SelectionTimes<M>(setpoint_.omega_tilde, Vec<M>(Rows<M>(f_star_a) + LX.col(1)));
   summary_.command = F;
   // Eq. 16, Γ = J0ᵀ F, one fixed-size dot per joint.
   if (qdd0 == nullptr) {
@@ -326,8 +346,10 @@ const HybridStepSummary& HybridController::Step(double t,
 
   // The sensed wrench, from (S, in S) to (O, in W): f_W = R_WS f_S, m_O = R_WS m_S +
   // (p_WS − p_WO) × f_W.
-  const Matrix3d R_WS = X_WL.linear() * o.R_LS;
-  const Vector3d p_WS = X_WL * o.p_LS;
+  // (R_LS = I, p_LS = 0 is the usual mounting: then S is L, exactly.)
+  const Matrix3d R_WS =
+      sensor_at_link_ ? Matrix3d(X_WL.linear()) : Matrix3d(X_WL.linear() * o.R_LS);
+  const Vector3d p_WS = sensor_at_link_ ? Vector3d(X_WL.translation()) : Vector3d(X_WL * o.p_LS);
   Vector6& ws = summary_.sensed_wrench_O;
   ws.head<3>() = R_WS * wrench_S.head<3>();
   ws.tail<3>() = R_WS * wrench_S.tail<3>() + (p_WS - setpoint_.p_WO).cross(Vector3d(ws.head<3>()));
@@ -337,7 +359,7 @@ const HybridStepSummary& HybridController::Step(double t,
   // the error would push it further) and a clamp on k_i ∫ (anti-windup).
   Vector6 w_D;
   w_D << setpoint_.f_D, setpoint_.m_D;
-  const Vector6 e = setpoint_.omega_tilde * (w_D - ws);
+  const Vector6 e = SelectionTimes<6>(setpoint_.omega_tilde, w_D - ws);
   const double h = o.control_period;
   summary_.integrator_clamped = false;
   summary_.force_saturated = false;

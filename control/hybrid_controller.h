@@ -145,6 +145,7 @@ class HybridController {
   RobotModel model_;
   HybridControllerOptions options_;
   int frame_ = 0;
+  bool sensor_at_link_ = false;  // R_LS = I and p_LS = 0: the sensor's pose is L's
   TaskSpecification task_;
   bool has_task_ = false;
   RobotData data_;
