@@ -152,8 +152,8 @@ class HybridController {
   OperationalSpaceModel os_;  // at O, Λ0 factored (form_lambda = false)
   // operational_space(): the formed model of the last Step, computed when first asked for.
   mutable OperationalSpaceModel published_os_;
-  mutable bool published_os_current_ = false;
-  VectorX step_v_;  // the last Step's q̇
+  mutable bool published_os_current_ = true;  // before any Step: both are the empty model
+  VectorX step_v_;                            // the last Step's q̇
   TaskSetpoint setpoint_;
   Vector6 integral_ = Vector6::Zero();  // ∫ Ω̃ (w_D − w_s) dt (N s, N m s)
   VectorX tau_;                         // this step's command

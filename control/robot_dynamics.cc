@@ -251,18 +251,20 @@ EIGEN_STRONG_INLINE double Dot6(const double* a, const double* b) {
 
 // The body's inertia about W's origin, in W: h = R h_B + m o and the parallel-axis move of
 // AddInertiaToParent, I = R I_o Rᵀ − [o]×[R h_B]× − [R h_B]×[o]× − m [o]×[o]×.
+//
+// With h_W = R h_B + m o, the off-diagonal terms Rh oᵀ + o Rhᵀ + m o oᵀ are h_W oᵀ + o Rhᵀ:
+// two products per entry instead of four.
 SpatialInertia BodyInertiaInWorld(const Body& body, const Matrix3d& R, const Vector3d& o) {
   const double m = body.mass;
   const Vector3d Rh = R * body.h;
+  const Vector3d h = Rh + m * o;
   const Matrix3d T = R * body.I_o;
   const double diag = 2 * o.dot(Rh) + m * o.squaredNorm();
   auto entry = [&](int a, int b) {
-    return T.row(a).dot(R.row(b)) - (Rh(a) * o(b) + o(a) * Rh(b)) - m * o(a) * o(b) +
-           (a == b ? diag : 0.0);
+    return T.row(a).dot(R.row(b)) - (h(a) * o(b) + o(a) * Rh(b)) + (a == b ? diag : 0.0);
   };
-  return SpatialInertia{m,           Rh.x() + m * o.x(), Rh.y() + m * o.y(), Rh.z() + m * o.z(),
-                        entry(0, 0), entry(1, 1),        entry(2, 2),        entry(0, 1),
-                        entry(0, 2), entry(1, 2)};
+  return SpatialInertia{m,           h.x(),       h.y(),       h.z(),       entry(0, 0),
+                        entry(1, 1), entry(2, 2), entry(0, 1), entry(0, 2), entry(1, 2)};
 }
 
 // The joint-space model of a tree in the world frame: every spatial quantity is at W's origin
@@ -489,8 +491,19 @@ bool HasWorldMotionFor(const RobotModel& model, const RobotData& data, const dou
 // axes and origins. Arguments are checked by the callers.
 void PointKinematics(const RobotModel& model, const RobotData& data, const LinkFrame& link,
                      const Vector3d& p_WP, const double* v, Jacobian* J, Vector6* jdot_v) {
-  if (J != nullptr) J->setZero(6, model.nv);
   if (jdot_v != nullptr) jdot_v->setZero();
+  if (J != nullptr) {
+    // Zero only the columns off the link's path (none for a chain's tip): a whole-matrix
+    // setZero of a runtime-sized J is a memset call.
+    J->resize(6, model.nv);
+    std::array<bool, kMaxDof> on_path{};
+    for (int j = link.body; j >= 0 && model.kind == RobotKind::kTree; j = model.bodies[j].parent) {
+      on_path[j] = true;
+    }
+    for (int j = 0; j < model.nv; ++j) {
+      if (!on_path[j]) J->col(j).setZero();
+    }
+  }
   if (link.body < 0) return;  // a frame fixed to the base does not move
   if (model.kind == RobotKind::kFreeBody) {
     const Vector3d r = p_WP - data.p_WB[0];

@@ -439,6 +439,29 @@ TEST(HybridController, StepEqualsTheLawWrittenWithTheFormedModel) {
   EXPECT_GT(near_singular, 5);  // the sweep reaches the damped factor
 }
 
+TEST(HybridController, PublishedModelBelongsToTheLastStep) {
+  // operational_space() forms the model on demand: before any Step it is the empty model
+  // (no kinematics to read), and options replaced after a Step do not leak into the model of
+  // that Step (SetOptions forms it first, with the options the Step ran with).
+  const RobotModel model = LoadRobot("puma560");
+  HybridController controller(model, HybridControllerOptions{});
+  EXPECT_EQ(controller.operational_space().lambda, TaskMatrix::Zero(6, 6));
+  controller.SetOptions(HybridControllerOptions{});  // before any Step: nothing to form
+  controller.SetTask(TaskSpecification{});
+  Eigen::VectorXd q(6), v(6), tau(6);
+  q << 0.3, -0.5, 0.8, 0.4, 1e-4, -0.2;  // near the wrist singularity: the damping acts
+  v.setConstant(0.2);
+  controller.Step(0, q, v, Vector6::Zero(), tau);
+  HybridControllerOptions other;
+  other.operational_space.pivot_threshold = 1e-2;  // a different damping
+  HybridController reference(model, HybridControllerOptions{});
+  reference.SetTask(TaskSpecification{});
+  reference.Step(0, q, v, Vector6::Zero(), tau);
+  controller.SetOptions(other);
+  EXPECT_EQ(controller.operational_space().lambda, reference.operational_space().lambda);
+  EXPECT_EQ(controller.operational_space().mu, reference.operational_space().mu);
+}
+
 TEST(HybridController, InvalidOptionsAndInputsThrow) {
   const RobotModel model = LoadRobot("puma560");
   HybridControllerOptions bad;
