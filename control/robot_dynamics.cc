@@ -16,6 +16,7 @@
 #include <string>
 #include <type_traits>
 
+#include "control/detail/unchecked_dynamics.h"
 #include "geometry/demand.h"
 
 namespace finemotion::control {
@@ -250,18 +251,20 @@ EIGEN_STRONG_INLINE double Dot6(const double* a, const double* b) {
 
 // The body's inertia about W's origin, in W: h = R h_B + m o and the parallel-axis move of
 // AddInertiaToParent, I = R I_o Rᵀ − [o]×[R h_B]× − [R h_B]×[o]× − m [o]×[o]×.
+//
+// With h_W = R h_B + m o, the off-diagonal terms Rh oᵀ + o Rhᵀ + m o oᵀ are h_W oᵀ + o Rhᵀ:
+// two products per entry instead of four.
 SpatialInertia BodyInertiaInWorld(const Body& body, const Matrix3d& R, const Vector3d& o) {
   const double m = body.mass;
   const Vector3d Rh = R * body.h;
+  const Vector3d h = Rh + m * o;
   const Matrix3d T = R * body.I_o;
   const double diag = 2 * o.dot(Rh) + m * o.squaredNorm();
   auto entry = [&](int a, int b) {
-    return T.row(a).dot(R.row(b)) - (Rh(a) * o(b) + o(a) * Rh(b)) - m * o(a) * o(b) +
-           (a == b ? diag : 0.0);
+    return T.row(a).dot(R.row(b)) - (h(a) * o(b) + o(a) * Rh(b)) + (a == b ? diag : 0.0);
   };
-  return SpatialInertia{m,           Rh.x() + m * o.x(), Rh.y() + m * o.y(), Rh.z() + m * o.z(),
-                        entry(0, 0), entry(1, 1),        entry(2, 2),        entry(0, 1),
-                        entry(0, 2), entry(1, 2)};
+  return SpatialInertia{m,           h.x(),       h.y(),       h.z(),       entry(0, 0),
+                        entry(1, 1), entry(2, 2), entry(0, 1), entry(0, 2), entry(1, 2)};
 }
 
 // The joint-space model of a tree in the world frame: every spatial quantity is at W's origin
@@ -322,8 +325,8 @@ void JointSpaceModelWorld(const RobotModel& model, const Eigen::Ref<const Eigen:
     f[4] += vel[2] * Iv[3] - vel[0] * Iv[5];
     f[5] += vel[0] * Iv[4] - vel[1] * Iv[3];
   }
-  // Gravity as a motion vector: the base accelerating by −g, (0, −g).
-  const double a0[6] = {0, 0, 0, -model.gravity_W.x(), -model.gravity_W.y(), -model.gravity_W.z()};
+  // Gravity as the base's linear acceleration, −g.
+  const double a0[3] = {-model.gravity_W.x(), -model.gravity_W.y(), -model.gravity_W.z()};
   double* A = data.mass_matrix.data();
   const int ld = static_cast<int>(data.mass_matrix.rows());
   for (int i = n - 1; i >= 0; --i) {
@@ -333,9 +336,15 @@ void JointSpaceModelWorld(const RobotModel& model, const Eigen::Ref<const Eigen:
     // RNEA backward pass.
     const double* f = data.f_W[i].data();
     data.bias(i) = Dot6(S, f);
-    // Gravity: the composite's force for the acceleration (0, −g).
-    double fg[6];
-    InertiaTimes(Ic, a0, fg);
+    // Gravity: the composite's force for the acceleration (0, a), a = −g, which is
+    // (h × a, m a): InertiaTimes with ω = 0 written out (the compiler may not drop the
+    // products with zero, which are NaN for an infinite inertia).
+    const double fg[6] = {Ic[kHy] * a0[2] - Ic[kHz] * a0[1],
+                          Ic[kHz] * a0[0] - Ic[kHx] * a0[2],
+                          Ic[kHx] * a0[1] - Ic[kHy] * a0[0],
+                          Ic[kMass] * a0[0],
+                          Ic[kMass] * a0[1],
+                          Ic[kMass] * a0[2]};
     data.gravity(i) = Dot6(S, fg);
     // CRBA: the composite inertia times S, projected on S_i and each ancestor's S_j.
     double F[6];
@@ -401,6 +410,12 @@ RobotData MakeData(const RobotModel& model) {
 void CalcForwardKinematics(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                            RobotData& data) {
   CheckVector(q, model.nq, "q", model);
+  detail::ForwardKinematicsUnchecked(model, q, data);
+}
+
+void detail::ForwardKinematicsUnchecked(const RobotModel& model,
+                                        const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        RobotData& data) {
   FM_DEMAND(data.nv == model.nv, "RobotData was made for another model");
   data.has_world_motion = false;  // a_W, v_W belong to the previous q
   if (model.kind == RobotKind::kFreeBody) {
@@ -449,10 +464,11 @@ Eigen::Isometry3d CalcLinkPose(const RobotModel& model, const RobotData& data, i
   X_WL.translation() = link.p_BL;
   if (link.body >= 0) {
     DemandKinematics(data);
-    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-    X_WB.linear() = data.R_WB[link.body];
-    X_WB.translation() = data.p_WB[link.body];
-    X_WL = X_WB * X_WL;
+    // X_WB X_BL by its blocks (an Isometry product is a call to a 4 × 4 kernel).
+    const Matrix3d& R_WB = data.R_WB[link.body];
+    X_WL.linear().noalias() = R_WB * link.R_BL;
+    X_WL.translation().noalias() = R_WB * link.p_BL;
+    X_WL.translation() += data.p_WB[link.body];
   }
   return X_WL;
 }
@@ -475,8 +491,19 @@ bool HasWorldMotionFor(const RobotModel& model, const RobotData& data, const dou
 // axes and origins. Arguments are checked by the callers.
 void PointKinematics(const RobotModel& model, const RobotData& data, const LinkFrame& link,
                      const Vector3d& p_WP, const double* v, Jacobian* J, Vector6* jdot_v) {
-  if (J != nullptr) J->setZero(6, model.nv);
   if (jdot_v != nullptr) jdot_v->setZero();
+  if (J != nullptr) {
+    // Zero only the columns off the link's path (none for a chain's tip): a whole-matrix
+    // setZero of a runtime-sized J is a memset call.
+    J->resize(6, model.nv);
+    std::array<bool, kMaxDof> on_path{};
+    for (int j = link.body; j >= 0 && model.kind == RobotKind::kTree; j = model.bodies[j].parent) {
+      on_path[j] = true;
+    }
+    for (int j = 0; j < model.nv; ++j) {
+      if (!on_path[j]) J->col(j).setZero();
+    }
+  }
   if (link.body < 0) return;  // a frame fixed to the base does not move
   if (model.kind == RobotKind::kFreeBody) {
     const Vector3d r = p_WP - data.p_WB[0];
@@ -581,8 +608,15 @@ Vector6 CalcJacobianDotTimesV(const RobotModel& model, RobotData& data, int fram
 void CalcPointKinematics(const RobotModel& model, const RobotData& data, int frame,
                          const Eigen::Vector3d& p_LP, const Eigen::Ref<const Eigen::VectorXd>& v,
                          Jacobian& J, Vector6& jdot_v, Eigen::Vector3d& p_WP) {
-  p_WP = CheckedPoint(model, data, frame, p_LP);
   CheckVector(v, model.nv, "v", model);
+  detail::PointKinematicsUnchecked(model, data, frame, p_LP, v, J, jdot_v, p_WP);
+}
+
+void detail::PointKinematicsUnchecked(const RobotModel& model, const RobotData& data, int frame,
+                                      const Eigen::Vector3d& p_LP,
+                                      const Eigen::Ref<const Eigen::VectorXd>& v, Jacobian& J,
+                                      Vector6& jdot_v, Eigen::Vector3d& p_WP) {
+  p_WP = CheckedPoint(model, data, frame, p_LP);
   PointKinematics(model, data, model.frames[frame], p_WP, v.data(), &J, &jdot_v);
 }
 
@@ -640,7 +674,14 @@ void CalcInverseDynamics(const RobotModel& model, RobotData& data,
 void CalcJointSpaceModel(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& v, RobotData& data) {
   CheckVector(v, model.nv, "v", model);
-  CalcForwardKinematics(model, q, data);
+  CheckVector(q, model.nq, "q", model);
+  detail::JointSpaceModelUnchecked(model, q, v, data);
+}
+
+void detail::JointSpaceModelUnchecked(const RobotModel& model,
+                                      const Eigen::Ref<const Eigen::VectorXd>& q,
+                                      const Eigen::Ref<const Eigen::VectorXd>& v, RobotData& data) {
+  ForwardKinematicsUnchecked(model, q, data);
   if (model.kind == RobotKind::kFreeBody) {
     FreeMassMatrix(model, data);
     CalcBias(model, data, v);
