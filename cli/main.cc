@@ -316,6 +316,9 @@ Examples:
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000
   finemotion verify data/tasks/planar_two_point.yaml --strategy all --trials 200 -o report.json
   finemotion verify data/tasks/cylinder_peg_in_hole.yaml --plan plan.json --trials 100 --json
+  finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000 --shard 1/2 -o a.json
+  finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000 --shard 2/2 -o b.json
+  finemotion merge a.json b.json -o all.json
 Output files are written atomically: on any error no file is created or changed.
 Exit codes: 0 the campaign ran; 2 bad input or usage (one line says why, nothing runs);
 3 internal error.)";
@@ -345,6 +348,11 @@ CLI::App* AddVerify(CLI::App& app, cli::VerifyOptions& options) {
       ->capture_default_str()
       ->type_name("T");
   verify
+      ->add_option("--shard", options.shard,
+                   "run the K-th (1-based) of N equal parts of the campaign; merge the parts' "
+                   "reports with 'finemotion merge'")
+      ->type_name("K/N");
+  verify
       ->add_option("--mass-error", options.mass_error,
                    "the controller's mass estimate is off by a uniform fraction within +-this")
       ->capture_default_str()
@@ -359,6 +367,33 @@ CLI::App* AddVerify(CLI::App& app, cli::VerifyOptions& options) {
       ->type_name("FILE");
   verify->footer(kVerifyFooter);
   return verify;
+}
+
+constexpr const char* kMergeFooter = R"(
+What it does: reads the reports of the shards of one campaign (verify --shard K/N, same
+task, seed, trial count, model error and strategies), checks that their trials neither
+overlap nor leave a gap, and writes the report one run of the whole campaign would have
+written: the same bytes, its "timing" object aside (the shards' wall times summed). Each
+report carries every trial's world and outcome, which is what makes this exact.
+
+Examples:
+  finemotion merge a.json b.json -o all.json
+  finemotion merge shards/*.json --json > all.json
+Output files are written atomically: on any error no file is created or changed.
+Exit codes: 0 merged; 2 bad input (one line names the report and what does not fit);
+3 internal error.)";
+
+CLI::App* AddMerge(CLI::App& app, cli::MergeOptions& options) {
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Merge the reports of a campaign's shards (verify --shard) into one report.");
+  merge->add_option("REPORT", options.inputs, "shard reports (JSON, finemotion.verify/1)")
+      ->required()
+      ->type_name("REPORT.json ...");
+  merge->add_option("-o,--output", options.output_path, "write the merged report to FILE")
+      ->type_name("FILE");
+  merge->add_flag("--json", options.json, "print the merged JSON report");
+  merge->footer(kMergeFooter);
+  return merge;
 }
 
 constexpr const char* kSchemaFooter = R"(
@@ -419,6 +454,8 @@ int main(int argc, char** argv) {
   const CLI::App* simulate = AddSimulate(app, simulate_options);
   cli::VerifyOptions verify_options;
   const CLI::App* verify = AddVerify(app, verify_options);
+  cli::MergeOptions merge_options;
+  const CLI::App* merge = AddMerge(app, merge_options);
   cli::SchemaOptions schema_options;
   const CLI::App* schema = AddSchema(app, schema_options);
 
@@ -430,6 +467,7 @@ int main(int argc, char** argv) {
     if (plan->parsed()) return cli::RunPlan(plan_options, std::cout);
     if (simulate->parsed()) return cli::RunSimulate(simulate_options, std::cout);
     if (verify->parsed()) return cli::RunVerify(verify_options, std::cout);
+    if (merge->parsed()) return cli::RunMerge(merge_options, std::cout);
     if (schema->parsed()) return cli::RunSchema(schema_options, std::cout);
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as "errors" with exit code 0.
@@ -441,6 +479,7 @@ int main(int argc, char** argv) {
                   : plan->parsed()     ? "plan "
                   : simulate->parsed() ? "simulate "
                   : verify->parsed()   ? "verify "
+                  : merge->parsed()    ? "merge "
                   : schema->parsed()   ? "schema "
                                        : "")
               << "--help')\n";

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 #include "cli/exit_codes.h"
@@ -17,6 +19,7 @@
 #include "io/units.h"
 #include "planner/strategy.h"
 #include "verify/campaign.h"
+#include "verify/report_merge.h"
 #include "verify/verify_report.h"
 
 namespace finemotion::cli {
@@ -37,14 +40,12 @@ verify::StrategyRun Planned(const io::Task& task, const std::string& name) {
   return {result.strategy, "planned", result.plan};
 }
 
-std::vector<verify::StrategyRun> ChooseRuns(const io::Task& task, const VerifyOptions& options,
-                                            std::vector<std::string>& plan_sources) {
+std::vector<verify::StrategyRun> ChooseRuns(const io::Task& task, const VerifyOptions& options) {
   if (!options.plan_path.empty()) {
     if (options.strategy != "auto") {
       throw io::InputError(OptionField("--strategy"), "give --plan or --strategy, not both");
     }
     control::Plan plan = control::ReadPlan(options.plan_path);
-    plan_sources = {options.plan_path};
     return {{plan.strategy.empty() ? std::string("plan") : plan.strategy, options.plan_path,
              std::move(plan)}};
   }
@@ -66,8 +67,25 @@ std::vector<verify::StrategyRun> ChooseRuns(const io::Task& task, const VerifyOp
     CheckStrategyName(options.strategy, "all");
     runs.push_back(Planned(task, options.strategy));
   }
-  plan_sources.assign(runs.size(), "");
   return runs;
+}
+
+// "K/N" with 1 <= K <= N <= trials.
+verify::Shard ParseShard(const std::string& text, long trials) {
+  verify::Shard shard;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> shard.index >> slash >> shard.count) || slash != '/' || !(in >> std::ws).eof()) {
+    throw io::InputError(OptionField("--shard"), "'" + text + "' must be K/N, e.g. 2/8");
+  }
+  if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) {
+    throw io::InputError(OptionField("--shard"), "'" + text + "' must have 1 <= K <= N");
+  }
+  if (shard.count > trials) {
+    throw io::InputError(OptionField("--shard"), "'" + text + "': more shards than the " +
+                                                     std::to_string(trials) + " trials");
+  }
+  return shard;
 }
 
 }  // namespace
@@ -85,6 +103,7 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
                                                        std::to_string(kMaxThreads));
   }
   verify::CampaignOptions campaign;
+  if (!options.shard.empty()) campaign.shard = ParseShard(options.shard, options.trials);
   campaign.trials = options.trials;
   campaign.seed = options.seed;
   campaign.threads = options.threads;
@@ -98,8 +117,7 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
   if (!campaign.model_error.IsValid(&why)) {
     throw io::InputError(OptionField("--mass-error, --com-error"), why);
   }
-  std::vector<std::string> plan_sources;
-  const std::vector<verify::StrategyRun> runs = ChooseRuns(task, options, plan_sources);
+  const std::vector<verify::StrategyRun> runs = ChooseRuns(task, options);
   for (const verify::StrategyRun& run : runs) control::ValidatePlanForTask(run.plan, task);
 
   // A progress line on a terminal only: a log file or a pipe gets the report alone.
@@ -117,14 +135,40 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
       std::fflush(stderr);
     };
   }
-  const verify::CampaignResult result = verify::RunCampaign(task, runs, campaign, progress);
-  verify::ReportSources sources{options.task_path, plan_sources};
-  const std::string json = verify::CampaignReportJson(result, sources);
+  const verify::CampaignResult result =
+      verify::RunCampaign(task, runs, campaign, progress, options.task_path);
+  const std::string json = verify::CampaignReportJson(result);
   if (!options.output_path.empty()) {
     const std::vector<io::FileContents> files = {{options.output_path, json}};
     io::WriteFilesAtomically(files);
   }
-  out << (options.json ? json : verify::CampaignReportText(result, sources)) << std::flush;
+  out << (options.json ? json : verify::CampaignReportText(result)) << std::flush;
+  return kExitOk;
+}
+
+int RunMerge(const MergeOptions& options, std::ostream& out) {
+  if (options.inputs.empty()) {
+    throw io::InputError(OptionField("REPORT"), "give the shard reports to merge");
+  }
+  std::vector<verify::CampaignResult> parts;
+  for (const std::string& path : options.inputs) {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) {
+      io::InputLocation where;
+      where.file = path;
+      throw io::InputError(where, "cannot be read");
+    }
+    std::ostringstream text;
+    text << file.rdbuf();
+    parts.push_back(verify::ReadCampaignReport(text.str(), path));
+  }
+  const verify::CampaignResult merged = verify::MergeCampaigns(parts, options.inputs);
+  const std::string json = verify::CampaignReportJson(merged);
+  if (!options.output_path.empty()) {
+    const std::vector<io::FileContents> files = {{options.output_path, json}};
+    io::WriteFilesAtomically(files);
+  }
+  out << (options.json ? json : verify::CampaignReportText(merged)) << std::flush;
   return kExitOk;
 }
 

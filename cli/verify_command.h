@@ -8,6 +8,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace finemotion::cli {
 
@@ -18,6 +19,7 @@ struct VerifyOptions {
   long trials = 1000;
   unsigned long long seed = 1;
   int threads = 0;           // 0: every core
+  std::string shard;         // --shard K/N: the K-th of N equal parts (empty: the whole campaign)
   double mass_error = 0.05;  // fraction
   std::string com_error = "0.5 mm";
   bool json = false;
@@ -28,5 +30,14 @@ struct VerifyOptions {
 // Checks every input before any trial runs (io::InputError, exit 2); returns 0 when the
 // campaign ran (whatever its success rate).
 int RunVerify(const VerifyOptions& options, std::ostream& out);
+
+// `finemotion merge A.json B.json ... [-o all.json] [--json]`: the shards of one campaign
+// (verify --shard K/N) merged into the report one run would have written.
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string output_path;
+  bool json = false;
+};
+int RunMerge(const MergeOptions& options, std::ostream& out);
 
 }  // namespace finemotion::cli

@@ -41,8 +41,16 @@ TrialOutcome Outcome(std::uint64_t trial, const control::Plan& plan, const sim::
 }  // namespace
 
 CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>& strategies,
-                           const CampaignOptions& options, const CampaignProgress& progress) {
+                           const CampaignOptions& options, const CampaignProgress& progress,
+                           const std::string& task_source) {
   if (options.trials < 1) throw std::invalid_argument("a campaign needs at least one trial");
+  const Shard& shard = options.shard;
+  if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) {
+    throw std::invalid_argument("the shard must be K/N with 1 <= K <= N");
+  }
+  if (shard.count > options.trials) {
+    throw std::invalid_argument("more shards than trials: every shard needs a trial");
+  }
   if (options.threads < 0) throw std::invalid_argument("threads must be >= 0 (0: every core)");
   std::string why;
   if (!options.model_error.IsValid(&why)) throw std::invalid_argument(why);
@@ -52,13 +60,20 @@ CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>&
   const auto start = std::chrono::steady_clock::now();
   CampaignResult result;
   result.options = options;
+  result.task_source = task_source;
   result.dimension = task.dimension;
-  const long n = options.trials;
+  const long begin = shard.Begin(options.trials), end = shard.End(options.trials);
+  const long n = end - begin;
+  result.first_trial = begin;
   result.worlds.resize(n);
   result.strategies.resize(strategies.size());
   for (std::size_t s = 0; s < strategies.size(); ++s) {
-    result.strategies[s].run = strategies[s];
-    result.strategies[s].trials.resize(n);
+    StrategyOutcomes& o = result.strategies[s];
+    o.strategy = strategies[s].strategy;
+    o.plan_source = strategies[s].source;
+    for (const control::Phase& phase : strategies[s].plan.phases)
+      o.phase_names.push_back(phase.name);
+    o.trials.resize(n);
   }
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
@@ -68,7 +83,7 @@ CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>&
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<long>(first, last), [&](const auto& range) {
         for (long i = range.begin(); i < range.end(); ++i) {
-          const auto trial = static_cast<std::uint64_t>(i);
+          const auto trial = static_cast<std::uint64_t>(begin + i);
           SampledWorld world = SampleWorld(task, options.seed, trial, options.model_error);
           const sim::RolloutOptions rollout = RolloutOptionsFor(world);
           for (std::size_t s = 0; s < strategies.size(); ++s) {

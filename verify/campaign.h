@@ -16,11 +16,21 @@
 
 namespace finemotion::verify {
 
+// The K-th (1-based) of N equal parts of a campaign: trials [⌊(K−1)T/N⌋, ⌊KT/N⌋). Every
+// trial's world is that of the whole campaign, so the parts merge into the whole.
+struct Shard {
+  int index = 1;
+  int count = 1;
+  long Begin(long trials) const { return static_cast<long>((index - 1) * trials / count); }
+  long End(long trials) const { return static_cast<long>(index * trials / count); }
+};
+
 struct CampaignOptions {
-  long trials = 1000;
+  long trials = 1000;  // of the whole campaign
   std::uint64_t seed = 1;
   int threads = 0;  // 0: every core
   ModelError model_error;
+  Shard shard;  // the part this run does
 };
 
 // What a campaign keeps of one rollout.
@@ -44,14 +54,18 @@ struct StrategyRun {
 };
 
 struct StrategyOutcomes {
-  StrategyRun run;
-  std::vector<TrialOutcome> trials;  // by trial index
+  std::string strategy;
+  std::string plan_source;               // "planned" or the plan file's path
+  std::vector<std::string> phase_names;  // the plan's phases, in order
+  std::vector<TrialOutcome> trials;      // trials first_trial, first_trial + 1, …
 };
 
 struct CampaignResult {
   CampaignOptions options;
+  std::string task_source;                   // the task file's path as given
   int dimension = 2;                         // the task's
-  std::vector<SampledWorld> worlds;          // by trial index
+  long first_trial = 0;                      // the shard's first trial
+  std::vector<SampledWorld> worlds;          // trials first_trial, first_trial + 1, …
   std::vector<StrategyOutcomes> strategies;  // in the order given
   double wall_seconds = 0;                   // timing: not part of the deterministic report
 };
@@ -59,10 +73,12 @@ struct CampaignResult {
 // Called from the calling thread (never concurrently) with the trials finished so far.
 using CampaignProgress = std::function<void(long done, long total)>;
 
-// Runs every strategy in every world. Throws std::invalid_argument for bad options and
+// Runs every strategy in every world of the shard. Throws std::invalid_argument for bad
+// options (a shard outside 1..count) and
 // io::InputError / std::invalid_argument for a plan that does not fit the task (checked
 // before any trial runs).
 CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>& strategies,
-                           const CampaignOptions& options, const CampaignProgress& progress = {});
+                           const CampaignOptions& options, const CampaignProgress& progress = {},
+                           const std::string& task_source = "");
 
 }  // namespace finemotion::verify

@@ -29,28 +29,52 @@ Json DistributionJson(const Distribution& d) {
 // The world of a trial as `simulate` takes it: the offset pose and the friction; the
 // sensor's stream is its seed. The model error has no simulate option: a replay runs with
 // the exact model (the report says so).
-std::string ReplayLine(int dimension, const SampledWorld& w, const std::string& task,
-                       const std::string& plan) {
+std::string ReplayLine(const SampledWorld& w, const std::string& task, const std::string& plan) {
   std::ostringstream line;
   line << std::setprecision(17) << "finemotion simulate " << task << " --plan " << plan
        << " --offset \"";
-  if (dimension == 2) {
-    line << w.offset.x() << " 0 " << w.tilt;
-  } else {
-    // R = Rz(yaw) Ry(pitch) Rx(roll) (docs/notation.md), from the sampled rotation.
-    const Eigen::Vector3d ypr = w.X_NT.linear().eulerAngles(2, 1, 0);
-    line << w.offset.x() << " " << w.offset.y() << " 0 " << ypr(2) << " " << ypr(1) << " "
-         << ypr(0);
-  }
+  for (std::size_t k = 0; k < w.offset_pose.size(); ++k) line << (k ? " " : "") << w.offset_pose[k];
   line << "\" --mu " << w.mu << " --seed " << w.sensor_seed;
   return line.str();
+}
+
+Json OutcomeJson(const TrialOutcome& o) {
+  Json phase_time = Json::array(), visited = Json::array();
+  for (double t : o.phase_time) phase_time.push_back(JsonNumber(t));
+  for (bool v : o.phase_visited) visited.push_back(v);
+  return Json{
+      {"trial", o.trial},
+      {"success", o.success},
+      {"reason", o.success ? Json(nullptr) : Json(std::string(control::ToString(o.reason)))},
+      {"time_s", JsonNumber(o.time)},
+      {"max_force_n", JsonNumber(o.max_force)},
+      {"final_depth_m", JsonNumber(o.final_depth)},
+      {"phase_time_s", phase_time},
+      {"phase_visited", visited}};
+}
+
+Json WorldJson(const SampledWorld& w) {
+  Json pose = Json::array();
+  for (double v : w.offset_pose) pose.push_back(JsonNumber(v));
+  return Json{
+      {"trial", w.trial},
+      {"offset_m", {JsonNumber(w.offset.x()), JsonNumber(w.offset.y())}},
+      {"tilt_rad", JsonNumber(w.tilt)},
+      {"tilt_direction_rad", JsonNumber(w.tilt_direction)},
+      {"yaw_rad", JsonNumber(w.yaw)},
+      {"mu", JsonNumber(w.mu)},
+      {"sensor_seed", w.sensor_seed},
+      {"mass_scale", JsonNumber(w.mass_scale)},
+      {"com_offset_m",
+       {JsonNumber(w.com_offset.x()), JsonNumber(w.com_offset.y()), JsonNumber(w.com_offset.z())}},
+      {"offset_pose", pose}};
 }
 
 }  // namespace
 
 StrategySummary Summarise(const StrategyOutcomes& outcomes) {
   StrategySummary s;
-  s.strategy = outcomes.run.strategy;
+  s.strategy = outcomes.strategy;
   s.trials = static_cast<long>(outcomes.trials.size());
   std::vector<double> times, forces;
   std::vector<long> count(std::size(kReasons), 0);
@@ -72,10 +96,9 @@ StrategySummary Summarise(const StrategyOutcomes& outcomes) {
   s.wilson95 = WilsonInterval(s.successes, s.trials);
   s.time_to_success = verify::Summarise(times);
   s.peak_force = verify::Summarise(forces);
-  const control::Plan& plan = outcomes.run.plan;
-  for (std::size_t p = 0; p < plan.phases.size(); ++p) {
+  for (std::size_t p = 0; p < outcomes.phase_names.size(); ++p) {
     StrategySummary::Phase phase;
-    phase.name = plan.phases[p].name;
+    phase.name = outcomes.phase_names[p];
     std::vector<double> t;
     for (const TrialOutcome& o : outcomes.trials) {
       if (o.phase_visited[p]) t.push_back(o.phase_time[p]);
@@ -98,28 +121,33 @@ StrategySummary Summarise(const StrategyOutcomes& outcomes) {
   return s;
 }
 
-std::string CampaignReportJson(const CampaignResult& result, const ReportSources& sources) {
+std::string CampaignReportJson(const CampaignResult& result) {
   Json j;
   j["format"] = "finemotion.verify/1";
-  j["task"] = sources.task;
+  j["task"] = result.task_source;
   const CampaignOptions& o = result.options;
   j["seed"] = o.seed;
   j["model_error"] = {{"mass_fraction", JsonNumber(o.model_error.mass)},
                       {"com_m", JsonNumber(o.model_error.com)}};
+  j["dimension"] = result.dimension;
+  const long first = result.first_trial, count = static_cast<long>(result.worlds.size());
+  j["shard"] = {{"index", o.shard.index},
+                {"count", o.shard.count},
+                {"first_trial", first},
+                {"end_trial", first + count},
+                {"campaign_trials", o.trials}};
   Json strategies = Json::array();
-  for (std::size_t k = 0; k < result.strategies.size(); ++k) {
-    const StrategyOutcomes& outcomes = result.strategies[k];
+  for (const StrategyOutcomes& outcomes : result.strategies) {
     const StrategySummary s = Summarise(outcomes);
     Json e;
     e["strategy"] = s.strategy;
-    e["plan"] = k < sources.plans.size() && !sources.plans[k].empty() ? sources.plans[k]
-                                                                      : std::string("planned");
+    e["plan"] = outcomes.plan_source;
     e["trials"] = s.trials;
     e["successes"] = s.successes;
     e["success_rate"] = JsonNumber(static_cast<double>(s.successes) / s.trials);
     e["wilson95"] = {JsonNumber(s.wilson95.low), JsonNumber(s.wilson95.high)};
     Json failures = Json::object();
-    for (const auto& [reason, count] : s.failures) failures[reason] = count;
+    for (const auto& [reason, n] : s.failures) failures[reason] = n;
     e["failures"] = failures;
     e["time_s"] = DistributionJson(s.time_to_success);
     e["peak_force_n"] = DistributionJson(s.peak_force);
@@ -131,22 +159,22 @@ std::string CampaignReportJson(const CampaignResult& result, const ReportSources
     e["phases"] = phases;
     Json worst = Json::array();
     for (std::uint64_t t : s.worst_trials) {
-      const TrialOutcome& to = outcomes.trials[t];
-      const SampledWorld& w = result.worlds[t];
-      Json trial;
-      trial["trial"] = t;
-      trial["outcome"] = to.success ? "success" : "failure";
-      trial["reason"] =
-          to.success ? Json(nullptr) : Json(std::string(control::ToString(to.reason)));
-      trial["time_s"] = JsonNumber(to.time);
-      trial["offset_m"] = {JsonNumber(w.offset.x()), JsonNumber(w.offset.y())};
-      trial["tilt_rad"] = JsonNumber(w.tilt);
-      trial["mu"] = JsonNumber(w.mu);
-      trial["sensor_seed"] = w.sensor_seed;
-      trial["mass_scale"] = JsonNumber(w.mass_scale);
-      worst.push_back(trial);
+      const TrialOutcome& to = outcomes.trials[t - first];
+      const SampledWorld& w = result.worlds[t - first];
+      worst.push_back(
+          {{"trial", t},
+           {"outcome", to.success ? "success" : "failure"},
+           {"reason", to.success ? Json(nullptr) : Json(std::string(control::ToString(to.reason)))},
+           {"time_s", JsonNumber(to.time)},
+           {"offset_pose", WorldJson(w)["offset_pose"]},
+           {"mu", JsonNumber(w.mu)},
+           {"sensor_seed", w.sensor_seed}});
     }
     e["worst_trials"] = worst;
+    Json rows = Json::array();
+    for (const TrialOutcome& t : outcomes.trials) rows.push_back(OutcomeJson(t));
+    e["phase_names"] = outcomes.phase_names;
+    e["outcomes"] = rows;
     strategies.push_back(e);
   }
   // The first strategy's figures at the top level, as the one a user asked about; the rest
@@ -156,20 +184,28 @@ std::string CampaignReportJson(const CampaignResult& result, const ReportSources
     j[key] = strategies[0][key];
   }
   j["strategies"] = strategies;
-  const double total =
-      static_cast<double>(o.trials) * static_cast<double>(result.strategies.size());
+  Json worlds = Json::array();
+  for (const SampledWorld& w : result.worlds) worlds.push_back(WorldJson(w));
+  j["worlds"] = worlds;
+  const double total = static_cast<double>(count) * static_cast<double>(result.strategies.size());
   j["timing"] = {{"wall_s", JsonNumber(result.wall_seconds)},
                  {"trials_per_second",
                   JsonNumber(result.wall_seconds > 0 ? total / result.wall_seconds : 0.0)}};
   return io::detail::DumpJson(j);
 }
 
-std::string CampaignReportText(const CampaignResult& result, const ReportSources& sources) {
+std::string CampaignReportText(const CampaignResult& result) {
   std::ostringstream out;
   const CampaignOptions& o = result.options;
-  out << "verify: " << sources.task << ", " << o.trials << " trials, seed " << o.seed
-      << " (model error: mass ±" << io::FormatSignificant(100 * o.model_error.mass)
-      << " %, centre of mass " << io::FormatLength(o.model_error.com) << ")\n\n";
+  const long first = result.first_trial, count = static_cast<long>(result.worlds.size());
+  out << "verify: " << result.task_source << ", " << count << " trials";
+  if (count != o.trials) {
+    out << " (" << first << " to " << first + count - 1 << " of " << o.trials << ", shard "
+        << o.shard.index << "/" << o.shard.count << ")";
+  }
+  out << ", seed " << o.seed << " (model error: mass ±"
+      << io::FormatSignificant(100 * o.model_error.mass) << " %, centre of mass "
+      << io::FormatLength(o.model_error.com) << ")\n\n";
   out << std::left << std::setw(20) << "strategy" << std::setw(10) << "success" << std::setw(20)
       << "95 % interval" << std::setw(18) << "time median/p95" << std::setw(18)
       << "peak force med/p95"
@@ -194,21 +230,19 @@ std::string CampaignReportText(const CampaignResult& result, const ReportSources
         << interval.str() << std::setw(18) << time.str() << std::setw(18) << force.str()
         << failures.str() << "\n";
   }
-  for (std::size_t k = 0; k < result.strategies.size(); ++k) {
-    const StrategyOutcomes& outcomes = result.strategies[k];
+  for (const StrategyOutcomes& outcomes : result.strategies) {
     const StrategySummary s = Summarise(outcomes);
     bool any_failure = false;
-    for (std::uint64_t t : s.worst_trials) any_failure |= !outcomes.trials[t].success;
+    for (std::uint64_t t : s.worst_trials) any_failure |= !outcomes.trials[t - first].success;
     if (!any_failure) continue;
-    const std::string plan = k < sources.plans.size() && !sources.plans[k].empty()
-                                 ? sources.plans[k]
-                                 : std::string("PLAN.json");
+    const std::string plan =
+        outcomes.plan_source == "planned" ? std::string("PLAN.json") : outcomes.plan_source;
     out << "\n" << s.strategy << ": failed trials, to replay (with the exact model):\n";
     for (std::uint64_t t : s.worst_trials) {
-      const TrialOutcome& to = outcomes.trials[t];
+      const TrialOutcome& to = outcomes.trials[t - first];
       if (to.success) continue;
       out << "  trial " << t << " (" << control::ToString(to.reason)
-          << "): " << ReplayLine(result.dimension, result.worlds[t], sources.task, plan) << "\n";
+          << "): " << ReplayLine(result.worlds[t - first], result.task_source, plan) << "\n";
     }
   }
   return out.str();

@@ -38,14 +38,12 @@ StrategySummary Summarise(const StrategyOutcomes& outcomes);
 // How many worst trials the report lists per strategy.
 inline constexpr int kWorstTrials = 5;
 
-struct ReportSources {
-  std::string task;  // the task file's path as given
-  // The plan file of each strategy, as given (empty: planned for this campaign); the replay
-  // lines name it, or "PLAN.json" when there is none.
-  std::vector<std::string> plans;
-};
-
-std::string CampaignReportJson(const CampaignResult& result, const ReportSources& sources);
-std::string CampaignReportText(const CampaignResult& result, const ReportSources& sources);
+// The report carries, besides the statistics, every trial's world and outcome ("worlds",
+// "outcomes"): what `finemotion merge` rebuilds a campaign from (verify/report_merge.h), so
+// that the shards of a campaign merge into the very report one run would have written.
+std::string CampaignReportJson(const CampaignResult& result);
+// The table a user looks at first, and a replay line per failed worst trial (the plan file
+// named, or PLAN.json for a planned strategy).
+std::string CampaignReportText(const CampaignResult& result);
 
 }  // namespace finemotion::verify

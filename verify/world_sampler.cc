@@ -53,6 +53,7 @@ SampledWorld SampleWorld(const io::Task& task, std::uint64_t seed, std::uint64_t
     w.tilt = theta_u * (2 * u_tilt - 1);
     w.X_NT.translation() = Eigen::Vector3d(w.offset.x(), 0, 0);
     w.X_NT.linear() = Eigen::AngleAxisd(w.tilt, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    w.offset_pose = {w.offset.x(), 0.0, w.tilt};
     return w;
   }
   const double r = delta * std::sqrt(u_offset), a = kTwoPi * u_offset_direction;
@@ -67,6 +68,13 @@ SampledWorld SampleWorld(const io::Task& task, std::uint64_t seed, std::uint64_t
   w.X_NT.linear() = (Eigen::AngleAxisd(w.tilt, Eigen::Vector3d::UnitZ().cross(d)) *
                      Eigen::AngleAxisd(w.yaw, Eigen::Vector3d::UnitZ()))
                         .toRotationMatrix();
+  // Z-Y-X angles in closed form (Eigen's eulerAngles puts the first angle in [0, π], which
+  // turns a small negative yaw into a flip of all three).
+  const Eigen::Matrix3d& R = w.X_NT.linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  w.offset_pose = {w.offset.x(), w.offset.y(), 0.0, roll, pitch, yaw};
   return w;
 }
 

@@ -16,6 +16,8 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "io/task.h"
 #include "sim/rollout.h"
@@ -40,6 +42,9 @@ struct SampledWorld {
   double mass_scale = 1;
   Eigen::Vector3d com_offset = Eigen::Vector3d::Zero();    // m, in the peg frame
   Eigen::Isometry3d X_NT = Eigen::Isometry3d::Identity();  // the true hole in the nominal one
+  // X_NT as `finemotion simulate --offset` takes it (SI): (dx, dy, θ) in 2D, (dx, dy, dz,
+  // roll, pitch, yaw) with R = Rz(yaw) Ry(pitch) Rx(roll) in 3D.
+  std::vector<double> offset_pose;
 };
 
 SampledWorld SampleWorld(const io::Task& task, std::uint64_t seed, std::uint64_t trial,

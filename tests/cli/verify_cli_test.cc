@@ -61,6 +61,35 @@ TEST_F(VerifyCli, TakesAPlanFile) {
   EXPECT_EQ(j.at("strategies")[0].at("strategy"), "one_point");
 }
 
+TEST_F(VerifyCli, ShardsMergeIntoTheWholeCampaignsReport) {
+  const fs::path whole = dir_ / "whole.json", a = dir_ / "a.json", b = dir_ / "b.json",
+                 merged = dir_ / "merged.json";
+  const std::string run = "verify data/tasks/planar_peg_in_hole.yaml --trials 5 --seed 3";
+  ASSERT_EQ(Run(run + " -o '" + whole.string() + "'").exit_code, 0);
+  ASSERT_EQ(Run(run + " --shard 2/2 -o '" + b.string() + "'").exit_code, 0);
+  const CliResult first = Run(run + " --shard 1/2 -o '" + a.string() + "'");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_THAT(first.out, HasSubstr("shard 1/2"));
+  const CliResult m =
+      Run("merge '" + b.string() + "' '" + a.string() + "' -o '" + merged.string() + "'");
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  nlohmann::json jw = nlohmann::json::parse(ReadFile(whole));
+  nlohmann::json jm = nlohmann::json::parse(ReadFile(merged));
+  jw.erase("timing");
+  jm.erase("timing");
+  EXPECT_EQ(jw.dump(), jm.dump());
+  // One shard alone leaves trials out: exit 2, one line, nothing written.
+  const fs::path partial = dir_ / "partial.json";
+  const CliResult bad = Run("merge '" + a.string() + "' -o '" + partial.string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("in no report"));
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_FALSE(fs::exists(partial));
+  const CliResult garbage = Run("merge data/tasks/planar_peg_in_hole.yaml");
+  EXPECT_EQ(garbage.exit_code, 2);
+  EXPECT_THAT(garbage.err, HasSubstr("not JSON"));
+}
+
 TEST_F(VerifyCli, BadInputExitsTwoWithOneLineAndNoReport) {
   const fs::path out = dir_ / "report.json";
   auto expect_bad = [&](const std::string& args, const std::string& fragment) {
@@ -74,6 +103,9 @@ TEST_F(VerifyCli, BadInputExitsTwoWithOneLineAndNoReport) {
   expect_bad(task + " --trials 0", "--trials");
   expect_bad(task + " --trials 1000000000000", "--trials");
   expect_bad(task + " --threads -1", "--threads");
+  expect_bad(task + " --trials 4 --shard 3/2", "--shard");
+  expect_bad(task + " --trials 4 --shard 1/5", "more shards");
+  expect_bad(task + " --shard half", "--shard");
   expect_bad(task + " --strategy nonesuch", "not a strategy");
   expect_bad(task + " --strategy two_point", "no plan for this task");
   expect_bad(task + " --mass-error 1.5", "mass error");

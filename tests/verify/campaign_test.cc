@@ -8,8 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/input_error.h"
 #include "io/task_loader.h"
 #include "planner/strategy.h"
+#include "verify/report_merge.h"
 #include "verify/verify_report.h"
 
 namespace finemotion::verify {
@@ -35,16 +37,35 @@ TEST(Campaign, ReportIsTheSameForAnyThreadCount) {
   const io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
   const std::vector<StrategyRun> runs = {Planned(task, "auto"), Planned(task, "position_only")};
   CampaignOptions options;
-  options.trials = 24;
+  options.trials = 12;
   options.seed = 11;
-  const ReportSources sources{"planar_peg_in_hole.yaml", {}};
   options.threads = 1;
   const CampaignResult one = RunCampaign(task, runs, options);
   options.threads = 2;
   const CampaignResult two = RunCampaign(task, runs, options);
-  const std::string a = CampaignReportJson(one, sources), b = CampaignReportJson(two, sources);
+  const std::string a = CampaignReportJson(one), b = CampaignReportJson(two);
   EXPECT_EQ(WithoutTiming(a).dump(), WithoutTiming(b).dump());
-  EXPECT_EQ(CampaignReportText(one, sources), CampaignReportText(two, sources));
+  EXPECT_EQ(CampaignReportText(one), CampaignReportText(two));
+
+  // Three shards (4 trials each) merge into the same report; any order of the parts.
+  std::vector<CampaignResult> parts;
+  std::vector<std::string> paths;
+  for (int k : {3, 1, 2}) {
+    options.shard = {k, 3};
+    const CampaignResult part = RunCampaign(task, runs, options);
+    EXPECT_EQ(part.worlds.size(), 4u);
+    // Written and read back, as `finemotion merge` does.
+    paths.push_back("shard" + std::to_string(k) + ".json");
+    parts.push_back(ReadCampaignReport(CampaignReportJson(part), paths.back()));
+  }
+  const std::string merged = CampaignReportJson(MergeCampaigns(parts, paths));
+  EXPECT_EQ(WithoutTiming(merged).dump(), WithoutTiming(a).dump());
+  // A missing shard, or one of another campaign, is refused.
+  EXPECT_THROW(MergeCampaigns({parts[0], parts[1]}, {paths[0], paths[1]}), io::InputError);
+  CampaignResult other = parts[2];
+  other.options.seed = 12;
+  EXPECT_THROW(MergeCampaigns({parts[0], parts[1], other}, paths), io::InputError);
+  EXPECT_THROW(MergeCampaigns({parts[0], parts[1], parts[1]}, paths), io::InputError);
 
   // Counts add up; both strategies saw the same worlds (by trial index).
   const nlohmann::json j = nlohmann::json::parse(a);
@@ -53,7 +74,7 @@ TEST(Campaign, ReportIsTheSameForAnyThreadCount) {
   for (const auto& s : j.at("strategies")) {
     long failed = 0;
     for (const auto& [reason, count] : s.at("failures").items()) failed += count.get<long>();
-    EXPECT_EQ(s.at("successes").get<long>() + failed, 24);
+    EXPECT_EQ(s.at("successes").get<long>() + failed, 12);
     const double rate = s.at("success_rate").get<double>();
     EXPECT_LE(s.at("wilson95")[0].get<double>(), rate);
     EXPECT_GE(s.at("wilson95")[1].get<double>(), rate);
@@ -92,6 +113,11 @@ TEST(Campaign, RefusesBadOptionsAndPlansForAnotherTask) {
   options.model_error.mass = 1.5;
   EXPECT_THROW(RunCampaign(planar, {run}, options), std::invalid_argument);
   options.model_error = {};
+  options.shard = {3, 2};
+  EXPECT_THROW(RunCampaign(planar, {run}, options), std::invalid_argument);
+  options.shard = {1, 3};  // more shards than the 2 trials
+  EXPECT_THROW(RunCampaign(planar, {run}, options), std::invalid_argument);
+  options.shard = {};
   EXPECT_ANY_THROW(RunCampaign(spatial, {run}, options));
 }
 
