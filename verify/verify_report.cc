@@ -207,7 +207,7 @@ std::string CampaignReportText(const CampaignResult& result) {
       << io::FormatSignificant(100 * o.model_error.mass) << " %, centre of mass "
       << io::FormatLength(o.model_error.com) << ")\n\n";
   out << std::left << std::setw(20) << "strategy" << std::setw(10) << "success" << std::setw(20)
-      << "95 % interval" << std::setw(18) << "time median/p95" << std::setw(18)
+      << "95 % interval" << std::setw(18) << "time median/p95" << std::setw(21)
       << "peak force med/p95"
       << "failures\n";
   for (const StrategyOutcomes& outcomes : result.strategies) {
@@ -224,10 +224,12 @@ std::string CampaignReportText(const CampaignResult& result) {
     }
     force << io::FormatSignificant(s.peak_force.median, 3) << "/"
           << io::FormatSignificant(s.peak_force.p95, 3) << " N";
-    for (const auto& [reason, count] : s.failures) failures << reason << " " << count << "  ";
+    for (const auto& [reason, count] : s.failures) {
+      failures << (failures.tellp() > 0 ? ", " : "") << reason << " " << count;
+    }
     if (s.failures.empty()) failures << "none";
     out << std::setw(20) << s.strategy << std::setw(10) << rate.str() << std::setw(20)
-        << interval.str() << std::setw(18) << time.str() << std::setw(18) << force.str()
+        << interval.str() << std::setw(18) << time.str() << std::setw(21) << force.str()
         << failures.str() << "\n";
   }
   for (const StrategyOutcomes& outcomes : result.strategies) {
