@@ -319,6 +319,10 @@ Examples:
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000 --shard 1/2 -o a.json
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000 --shard 2/2 -o b.json
   finemotion merge a.json b.json -o all.json
+  finemotion verify data/tasks/cylinder_peg_in_hole.yaml --trials 10000 -o r.json --resume
+Long campaigns: with -o (or --checkpoint FILE) the finished trials are written to
+r.json.checkpoint every few seconds; after an interruption (even SIGKILL) the same command
+with --resume goes on from there, and the report is the one an uninterrupted run writes.
 Output files are written atomically: on any error no file is created or changed.
 Exit codes: 0 the campaign ran; 2 bad input or usage (one line says why, nothing runs);
 3 internal error.)";
@@ -362,6 +366,18 @@ CLI::App* AddVerify(CLI::App& app, cli::VerifyOptions& options) {
                    "and its centre of mass by up to this (uniform in a ball; units allowed)")
       ->capture_default_str()
       ->type_name("LENGTH");
+  verify
+      ->add_option("--checkpoint", options.checkpoint_path,
+                   "write the finished trials to FILE as the campaign runs (default: the -o "
+                   "file + .checkpoint); removed at the end")
+      ->type_name("FILE");
+  verify
+      ->add_option("--checkpoint-every", options.checkpoint_interval, "seconds between checkpoints")
+      ->capture_default_str()
+      ->type_name("SECONDS");
+  verify->add_flag("--resume", options.resume,
+                   "continue from the checkpoint (an interrupted campaign resumed gives the "
+                   "report an uninterrupted one gives)");
   verify->add_flag("--json", options.json, "print the JSON report (finemotion.verify/1)");
   verify->add_option("-o,--output", options.output_path, "also write the JSON report to FILE")
       ->type_name("FILE");

@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -68,6 +70,19 @@ std::vector<verify::StrategyRun> ChooseRuns(const io::Task& task, const VerifyOp
     runs.push_back(Planned(task, options.strategy));
   }
   return runs;
+}
+
+// The whole file, or io::InputError naming it.
+std::string ReadText(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    io::InputLocation where;
+    where.file = path;
+    throw io::InputError(where, "cannot be read");
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
 }
 
 // "K/N" with 1 <= K <= N <= trials.
@@ -135,14 +150,46 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
       std::fflush(stderr);
     };
   }
+  // Checkpoints go next to the report unless a file is named; none without either.
+  const std::string checkpoint_path =
+      !options.checkpoint_path.empty()
+          ? options.checkpoint_path
+          : (options.output_path.empty() ? std::string() : options.output_path + ".checkpoint");
+  if (options.resume && checkpoint_path.empty()) {
+    throw io::InputError(OptionField("--resume"), "needs --checkpoint FILE or -o FILE");
+  }
+  if (!(options.checkpoint_interval > 0 && std::isfinite(options.checkpoint_interval))) {
+    throw io::InputError(OptionField("--checkpoint-every"), "must be a positive number of seconds");
+  }
+  verify::CampaignCheckpoint checkpoint;
+  checkpoint.interval_s = options.checkpoint_interval;
+  std::optional<verify::CampaignResult> finished;
+  if (options.resume && std::filesystem::exists(checkpoint_path)) {
+    finished = verify::ReadCampaignReport(ReadText(checkpoint_path), checkpoint_path);
+    const std::string why_not = verify::ResumeMismatch(*finished, campaign, runs, task.dimension);
+    if (!why_not.empty()) {
+      io::InputLocation where;
+      where.file = checkpoint_path;
+      throw io::InputError(where, "cannot resume this campaign: " + why_not);
+    }
+    checkpoint.resume = &*finished;
+  }
+  if (!checkpoint_path.empty()) {
+    checkpoint.write = [&](const verify::CampaignResult& done) {
+      io::WriteFileAtomically(checkpoint_path, verify::CampaignReportJson(done));
+    };
+  }
   const verify::CampaignResult result =
-      verify::RunCampaign(task, runs, campaign, progress, options.task_path);
+      verify::RunCampaign(task, runs, campaign, progress, options.task_path, checkpoint);
   const std::string json = verify::CampaignReportJson(result);
   if (!options.output_path.empty()) {
     const std::vector<io::FileContents> files = {{options.output_path, json}};
     io::WriteFilesAtomically(files);
   }
   out << (options.json ? json : verify::CampaignReportText(result)) << std::flush;
+  // The report is out: the checkpoint has served (a campaign without -o keeps it until its
+  // report has been printed).
+  if (!checkpoint_path.empty()) std::filesystem::remove(checkpoint_path);
   return kExitOk;
 }
 
@@ -152,15 +199,7 @@ int RunMerge(const MergeOptions& options, std::ostream& out) {
   }
   std::vector<verify::CampaignResult> parts;
   for (const std::string& path : options.inputs) {
-    std::ifstream file(path, std::ios::binary);
-    if (!file) {
-      io::InputLocation where;
-      where.file = path;
-      throw io::InputError(where, "cannot be read");
-    }
-    std::ostringstream text;
-    text << file.rdbuf();
-    parts.push_back(verify::ReadCampaignReport(text.str(), path));
+    parts.push_back(verify::ReadCampaignReport(ReadText(path), path));
   }
   const verify::CampaignResult merged = verify::MergeCampaigns(parts, options.inputs);
   const std::string json = verify::CampaignReportJson(merged);

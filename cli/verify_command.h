@@ -25,6 +25,12 @@ struct VerifyOptions {
   bool json = false;
   std::string output_path;  // -o: the JSON report
   bool progress = true;     // a progress line on stderr when it is a terminal
+  // Checkpoints: the finished trials written atomically to this file (default: the -o
+  // path + ".checkpoint") every checkpoint_interval seconds, removed when the campaign
+  // ends; --resume continues from it (from the first trial when it does not exist).
+  std::string checkpoint_path;
+  double checkpoint_interval = 5;  // s
+  bool resume = false;
 };
 
 // Checks every input before any trial runs (io::InputError, exit 2); returns 0 when the

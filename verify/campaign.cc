@@ -38,11 +38,62 @@ TrialOutcome Outcome(std::uint64_t trial, const control::Plan& plan, const sim::
   return o;
 }
 
+// The first `count` trials of `r`.
+CampaignResult Prefix(const CampaignResult& r, long count) {
+  CampaignResult p;
+  p.options = r.options;
+  p.task_source = r.task_source;
+  p.dimension = r.dimension;
+  p.first_trial = r.first_trial;
+  p.worlds.assign(r.worlds.begin(), r.worlds.begin() + count);
+  for (const StrategyOutcomes& s : r.strategies) {
+    StrategyOutcomes o;
+    o.strategy = s.strategy;
+    o.plan_source = s.plan_source;
+    o.phase_names = s.phase_names;
+    o.trials.assign(s.trials.begin(), s.trials.begin() + count);
+    p.strategies.push_back(std::move(o));
+  }
+  p.wall_seconds = r.wall_seconds;
+  return p;
+}
+
 }  // namespace
+
+std::string ResumeMismatch(const CampaignResult& finished, const CampaignOptions& options,
+                           const std::vector<StrategyRun>& strategies, int dimension) {
+  const CampaignOptions& f = finished.options;
+  if (f.seed != options.seed) return "its seed differs";
+  if (f.trials != options.trials) return "its trial count differs";
+  if (f.shard.index != options.shard.index || f.shard.count != options.shard.count) {
+    return "its shard differs";
+  }
+  if (f.model_error.mass != options.model_error.mass ||
+      f.model_error.com != options.model_error.com) {
+    return "its model error differs";
+  }
+  if (finished.dimension != dimension) return "its task's dimension differs";
+  if (finished.first_trial != options.shard.Begin(options.trials)) {
+    return "it does not start at the shard's first trial";
+  }
+  const long n = options.shard.End(options.trials) - options.shard.Begin(options.trials);
+  if (static_cast<long>(finished.worlds.size()) > n) return "it has more trials than the shard";
+  if (finished.strategies.size() != strategies.size()) return "its strategies differ";
+  for (std::size_t s = 0; s < strategies.size(); ++s) {
+    const StrategyOutcomes& o = finished.strategies[s];
+    std::vector<std::string> phases;
+    for (const control::Phase& phase : strategies[s].plan.phases) phases.push_back(phase.name);
+    if (o.strategy != strategies[s].strategy || o.plan_source != strategies[s].source ||
+        o.phase_names != phases) {
+      return "its strategies differ";
+    }
+  }
+  return "";
+}
 
 CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>& strategies,
                            const CampaignOptions& options, const CampaignProgress& progress,
-                           const std::string& task_source) {
+                           const std::string& task_source, const CampaignCheckpoint& checkpoint) {
   if (options.trials < 1) throw std::invalid_argument("a campaign needs at least one trial");
   const Shard& shard = options.shard;
   if (shard.count < 1 || shard.index < 1 || shard.index > shard.count) {
@@ -75,10 +126,30 @@ CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>&
       o.phase_names.push_back(phase.name);
     o.trials.resize(n);
   }
+  long done = 0;
+  double earlier = 0;  // s: the wall time of the run a checkpoint resumes
+  if (checkpoint.resume != nullptr) {
+    const CampaignResult& finished = *checkpoint.resume;
+    const std::string why_not = ResumeMismatch(finished, options, strategies, task.dimension);
+    if (!why_not.empty()) throw std::invalid_argument("cannot resume this campaign: " + why_not);
+    done = static_cast<long>(finished.worlds.size());
+    std::copy(finished.worlds.begin(), finished.worlds.end(), result.worlds.begin());
+    for (std::size_t s = 0; s < strategies.size(); ++s) {
+      const auto& t = finished.strategies[s].trials;
+      std::copy(t.begin(), t.end(), result.strategies[s].trials.begin());
+    }
+    earlier = finished.wall_seconds;
+  }
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
   const long batch = kBatchPerThread * threads;
-  for (long first = 0; first < n; first += batch) {
+  auto elapsed = [&] {
+    return earlier +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  double last_checkpoint = elapsed();
+  if (progress && done > 0) progress(done, n);
+  for (long first = done; first < n; first += batch) {
     const long last = std::min(n, first + batch);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<long>(first, last), [&](const auto& range) {
@@ -96,9 +167,13 @@ CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>&
       });
     });
     if (progress) progress(last, n);
+    if (checkpoint.write && last < n && elapsed() - last_checkpoint >= checkpoint.interval_s) {
+      result.wall_seconds = elapsed();
+      checkpoint.write(Prefix(result, last));
+      last_checkpoint = elapsed();
+    }
   }
-  result.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_seconds = elapsed();
   return result;
 }
 

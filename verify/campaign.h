@@ -73,12 +73,30 @@ struct CampaignResult {
 // Called from the calling thread (never concurrently) with the trials finished so far.
 using CampaignProgress = std::function<void(long done, long total)>;
 
+// Checkpoints of a long campaign: `write` gets the campaign's finished trials (a result whose
+// worlds and outcomes are the first trials of the shard) after a batch, at most once per
+// `interval_s`, from the calling thread. `resume` is such a result read back
+// (verify/report_merge.h): its trials are taken as they are and the campaign goes on after
+// them, so an interrupted campaign resumed gives the report an uninterrupted one gives.
+struct CampaignCheckpoint {
+  std::function<void(const CampaignResult& finished)> write;
+  double interval_s = 5;
+  const CampaignResult* resume = nullptr;
+};
+
+// Why `finished` cannot resume the campaign of `options` and `strategies` (another seed,
+// trial count, shard, model error, set of strategies or phases, or more trials than the
+// shard has); empty when it can.
+std::string ResumeMismatch(const CampaignResult& finished, const CampaignOptions& options,
+                           const std::vector<StrategyRun>& strategies, int dimension);
+
 // Runs every strategy in every world of the shard. Throws std::invalid_argument for bad
 // options (a shard outside 1..count) and
 // io::InputError / std::invalid_argument for a plan that does not fit the task (checked
 // before any trial runs).
 CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>& strategies,
                            const CampaignOptions& options, const CampaignProgress& progress = {},
-                           const std::string& task_source = "");
+                           const std::string& task_source = "",
+                           const CampaignCheckpoint& checkpoint = {});
 
 }  // namespace finemotion::verify

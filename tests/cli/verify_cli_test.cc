@@ -4,11 +4,16 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/types.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "tests/cli/cli_fixture.h"
 
@@ -90,6 +95,58 @@ TEST_F(VerifyCli, ShardsMergeIntoTheWholeCampaignsReport) {
   EXPECT_THAT(garbage.err, HasSubstr("not JSON"));
 }
 
+// Killed with SIGKILL once its first checkpoint is on disk, the campaign resumed with
+// --resume gives the report an uninterrupted run gives, and took the checkpoint's trials
+// (its progress starts past them).
+TEST_F(VerifyCli, KilledAndResumedGivesTheUninterruptedReport) {
+  const fs::path whole = dir_ / "whole.json", report = dir_ / "resumed.json";
+  const fs::path checkpoint = dir_ / "resumed.json.checkpoint", pid_file = dir_ / "pid";
+  const std::string campaign =
+      "verify data/tasks/planar_peg_in_hole.yaml --trials 24 --threads 1 --seed 5";
+  ASSERT_EQ(Run(campaign + " -o '" + whole.string() + "'").exit_code, 0);
+  ASSERT_FALSE(fs::exists(whole.string() + ".checkpoint"));  // removed at the end
+  const std::string background = "cd '" FINEMOTION_SOURCE_DIR "' && ('" FINEMOTION_BIN "' " +
+                                 campaign + " --checkpoint-every 0.001 -o '" + report.string() +
+                                 "' > /dev/null 2>&1 & echo $! > '" + pid_file.string() + "')";
+  ASSERT_EQ(std::system(background.c_str()), 0);
+  pid_t pid = 0;
+  for (int i = 0; i < 1000 && pid == 0; ++i) {
+    std::ifstream(pid_file) >> pid;
+    if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_GT(pid, 0);
+  // Kill it as soon as a checkpoint exists (it is removed only when the campaign ends).
+  bool seen = false;
+  for (int i = 0; i < 60000 && !seen && ::kill(pid, 0) == 0; ++i) {
+    seen = fs::exists(checkpoint);
+    if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(pid, SIGKILL);
+  while (::kill(pid, 0) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(seen) << "the campaign ended before its first checkpoint";
+  ASSERT_FALSE(fs::exists(report));  // killed before its report
+  const long kept = nlohmann::json::parse(ReadFile(checkpoint)).at("worlds").size();
+  EXPECT_GT(kept, 0);
+  EXPECT_LT(kept, 24);
+  const CliResult resumed = Run(campaign + " --resume -o '" + report.string() + "'");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_FALSE(fs::exists(checkpoint));
+  nlohmann::json a = nlohmann::json::parse(ReadFile(whole));
+  nlohmann::json b = nlohmann::json::parse(ReadFile(report));
+  a.erase("timing");
+  b.erase("timing");
+  EXPECT_EQ(a.dump(), b.dump());
+  // A checkpoint of another campaign is refused.
+  ASSERT_EQ(Run(campaign + " --shard 1/2 --checkpoint '" + checkpoint.string() +
+                "' --checkpoint-every 0.001 -o '" + (dir_ / "half.json").string() + "'")
+                .exit_code,
+            0);
+  std::ofstream(checkpoint) << ReadFile(dir_ / "half.json");
+  const CliResult other = Run(campaign + " --resume --checkpoint '" + checkpoint.string() + "'");
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_THAT(other.err, HasSubstr("cannot resume"));
+}
+
 TEST_F(VerifyCli, BadInputExitsTwoWithOneLineAndNoReport) {
   const fs::path out = dir_ / "report.json";
   auto expect_bad = [&](const std::string& args, const std::string& fragment) {
@@ -106,6 +163,12 @@ TEST_F(VerifyCli, BadInputExitsTwoWithOneLineAndNoReport) {
   expect_bad(task + " --trials 4 --shard 3/2", "--shard");
   expect_bad(task + " --trials 4 --shard 1/5", "more shards");
   expect_bad(task + " --shard half", "--shard");
+  expect_bad(task + " --checkpoint-every 0", "--checkpoint-every");
+  {
+    const CliResult res = Run("verify " + task + " --resume");  // no -o, no --checkpoint
+    EXPECT_EQ(res.exit_code, 2);
+    EXPECT_THAT(res.err, HasSubstr("--resume"));
+  }
   expect_bad(task + " --strategy nonesuch", "not a strategy");
   expect_bad(task + " --strategy two_point", "no plan for this task");
   expect_bad(task + " --mass-error 1.5", "mass error");
