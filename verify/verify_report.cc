@@ -239,7 +239,12 @@ std::string CampaignReportText(const CampaignResult& result) {
     if (!any_failure) continue;
     const std::string plan =
         outcomes.plan_source == "planned" ? std::string("PLAN.json") : outcomes.plan_source;
-    out << "\n" << s.strategy << ": failed trials, to replay (with the exact model):\n";
+    out << "\n" << s.strategy << ": failed trials, to replay (with the exact model";
+    if (outcomes.plan_source == "planned") {
+      out << "; PLAN.json from 'finemotion plan " << result.task_source << " --strategy "
+          << s.strategy << " -o PLAN.json'";
+    }
+    out << "):\n";
     for (std::uint64_t t : s.worst_trials) {
       const TrialOutcome& to = outcomes.trials[t - first];
       if (to.success) continue;

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "tests/cli/cli_fixture.h"
+#include "tests/support/sample_scale.h"
 
 namespace {
 
@@ -28,18 +29,16 @@ class VerifyCli : public finemotion::test_support::CliTest {};
 
 TEST_F(VerifyCli, SmallCampaignReportsTheContractKeysForAnyThreadCount) {
   const fs::path one = dir_ / "one.json", two = dir_ / "two.json";
-  const CliResult a =
-      Run("verify data/tasks/planar_two_point.yaml --strategy all --trials 6 "
-          "--threads 1 -o '" +
-          one.string() + "'");
+  // Six trials (two in the sanitizer build, where each rollout costs ten times as much).
+  const std::string trials = std::to_string(finemotion::test_support::kSampleDivisor > 1 ? 2 : 6);
+  const std::string campaign =
+      "verify data/tasks/planar_two_point.yaml --strategy all --trials " + trials;
+  const CliResult a = Run(campaign + " --threads 1 -o '" + one.string() + "'");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_THAT(a.out, HasSubstr("95 % interval"));
   EXPECT_THAT(a.out, HasSubstr("two_point"));
   EXPECT_THAT(a.out, HasSubstr("spiral_search"));
-  const CliResult b =
-      Run("verify data/tasks/planar_two_point.yaml --strategy all --trials 6 "
-          "--threads 2 --json -o '" +
-          two.string() + "'");
+  const CliResult b = Run(campaign + " --threads 2 --json -o '" + two.string() + "'");
   ASSERT_EQ(b.exit_code, 0) << b.err;
   nlohmann::json ja = nlohmann::json::parse(ReadFile(one)), jb = nlohmann::json::parse(b.out);
   EXPECT_EQ(jb, nlohmann::json::parse(ReadFile(two)));  // --json prints what -o writes
@@ -47,7 +46,7 @@ TEST_F(VerifyCli, SmallCampaignReportsTheContractKeysForAnyThreadCount) {
                           "strategies", "timing"}) {
     EXPECT_TRUE(ja.contains(key)) << key;
   }
-  EXPECT_EQ(ja.at("trials"), 6);
+  EXPECT_EQ(ja.at("trials"), std::stol(trials));
   EXPECT_GE(ja.at("strategies").size(), 4u);  // the planned one and the baselines
   EXPECT_GT(ja.at("timing").at("trials_per_second").get<double>(), 0);
   ja.erase("timing");
@@ -115,14 +114,26 @@ TEST_F(VerifyCli, KilledAndResumedGivesTheUninterruptedReport) {
     if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ASSERT_GT(pid, 0);
+  // Alive: not gone, nor a zombie its new parent has not reaped yet (state Z in
+  // /proc/PID/stat). Every wait below is bounded, so that no machine can hang the test.
+  auto alive = [pid] {
+    if (::kill(pid, 0) != 0) return false;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string pid_field, comm, state;
+    stat >> pid_field >> comm >> state;
+    return state != "Z";
+  };
   // Kill it as soon as a checkpoint exists (it is removed only when the campaign ends).
   bool seen = false;
-  for (int i = 0; i < 60000 && !seen && ::kill(pid, 0) == 0; ++i) {
+  for (int i = 0; i < 60000 && !seen && alive(); ++i) {
     seen = fs::exists(checkpoint);
     if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ::kill(pid, SIGKILL);
-  while (::kill(pid, 0) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  for (int i = 0; i < 4000 && alive(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_FALSE(alive()) << "the killed campaign did not end";
   ASSERT_TRUE(seen) << "the campaign ended before its first checkpoint";
   ASSERT_FALSE(fs::exists(report));  // killed before its report
   const long kept = nlohmann::json::parse(ReadFile(checkpoint)).at("worlds").size();

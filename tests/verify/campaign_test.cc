@@ -11,6 +11,7 @@
 #include "io/input_error.h"
 #include "io/task_loader.h"
 #include "planner/strategy.h"
+#include "tests/support/sample_scale.h"
 #include "verify/report_merge.h"
 #include "verify/verify_report.h"
 
@@ -37,7 +38,9 @@ TEST(Campaign, ReportIsTheSameForAnyThreadCount) {
   const io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
   const std::vector<StrategyRun> runs = {Planned(task, "auto"), Planned(task, "position_only")};
   CampaignOptions options;
-  options.trials = 12;
+  // Twelve trials, six in the sanitizer build (a rollout costs ten times as much there);
+  // three shards either way.
+  options.trials = test_support::kSampleDivisor > 1 ? 6 : 12;
   options.seed = 11;
   options.threads = 1;
   const CampaignResult one = RunCampaign(task, runs, options);
@@ -47,13 +50,13 @@ TEST(Campaign, ReportIsTheSameForAnyThreadCount) {
   EXPECT_EQ(WithoutTiming(a).dump(), WithoutTiming(b).dump());
   EXPECT_EQ(CampaignReportText(one), CampaignReportText(two));
 
-  // Three shards (4 trials each) merge into the same report; any order of the parts.
+  // Three shards merge into the same report; any order of the parts.
   std::vector<CampaignResult> parts;
   std::vector<std::string> paths;
   for (int k : {3, 1, 2}) {
     options.shard = {k, 3};
     const CampaignResult part = RunCampaign(task, runs, options);
-    EXPECT_EQ(part.worlds.size(), 4u);
+    EXPECT_EQ(static_cast<long>(part.worlds.size()), options.trials / 3);
     // Written and read back, as `finemotion merge` does.
     paths.push_back("shard" + std::to_string(k) + ".json");
     parts.push_back(ReadCampaignReport(CampaignReportJson(part), paths.back()));
@@ -74,7 +77,7 @@ TEST(Campaign, ReportIsTheSameForAnyThreadCount) {
   for (const auto& s : j.at("strategies")) {
     long failed = 0;
     for (const auto& [reason, count] : s.at("failures").items()) failed += count.get<long>();
-    EXPECT_EQ(s.at("successes").get<long>() + failed, 12);
+    EXPECT_EQ(s.at("successes").get<long>() + failed, options.trials);
     const double rate = s.at("success_rate").get<double>();
     EXPECT_LE(s.at("wilson95")[0].get<double>(), rate);
     EXPECT_GE(s.at("wilson95")[1].get<double>(), rate);
