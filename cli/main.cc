@@ -237,6 +237,16 @@ CLI::App* AddSimulate(CLI::App& app, cli::SimulateOptions& options) {
       ->add_option("--mu", options.mu,
                    "friction coefficient of this world (default: the middle of the task's range)")
       ->type_name("MU");
+  simulate
+      ->add_option("--estimate-mass", options.estimate_mass,
+                   "the controller's peg mass (and inertia) as a factor of the true one, as a "
+                   "verify trial samples it (default 1: the exact model)")
+      ->type_name("FACTOR");
+  simulate
+      ->add_option("--estimate-com", options.estimate_com,
+                   "the controller's error in the peg's centre of mass, \"x y z\" in the peg "
+                   "frame, units allowed (default 0)")
+      ->type_name("XYZ");
   simulate->add_option("--engine", options.engine, "physics engine")->capture_default_str();
   simulate->add_option("--trace", options.trace_path, "write the trace to FILE (CSV)")
       ->type_name("FILE.csv");
@@ -306,7 +316,7 @@ is the same bytes for any --threads (its "timing" object aside).
 The report: success rate with a 95 % Wilson interval, failures by reason (missed, jammed,
 wedged, slipped, force_limit, timeout, unstable), time to success and peak contact force
 (median, p95, max), per-phase visits and times, and the worst trials with a simulate line
-that replays each (with the exact model: simulate has no model error). JSON keys
+that replays each, model error included (simulate --estimate-mass, --estimate-com). JSON keys
 (finemotion.verify/1): trials, successes, success_rate, wilson95 [low, high], failures
 {reason: count}, time_s {count, median, p95, max} for the first strategy, the same per
 strategy in strategies[], and timing {wall_s, trials_per_second}. docs/verify.md explains

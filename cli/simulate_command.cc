@@ -15,6 +15,53 @@
 #include "sim/rollout_report.h"
 
 namespace finemotion::cli {
+namespace {
+
+// Bounds that catch typos, far beyond any model a controller would run with: a mass off by
+// a factor of ten, a centre of mass a metre away.
+constexpr double kMaxMassScale = 10;
+constexpr double kMaxComOffset = 1;  // m
+
+double ParseMassScale(const std::string& text) {
+  double scale = 0;
+  try {
+    scale = io::ParseQuantity(text, io::Quantity::kDimensionless);
+  } catch (const std::invalid_argument& e) {
+    throw io::InputError(OptionField("--estimate-mass"), "'" + text + "': " + e.what());
+  }
+  if (!(scale > 0 && scale <= kMaxMassScale)) {
+    throw io::InputError(OptionField("--estimate-mass"),
+                         "'" + text + "' must be a factor in (0, 10]");
+  }
+  return scale;
+}
+
+Eigen::Vector3d ParseComOffset(const std::string& text) {
+  std::vector<std::string> items;
+  try {
+    items = io::SplitQuantityList(text);
+  } catch (const std::invalid_argument& e) {
+    throw io::InputError(OptionField("--estimate-com"), "'" + text + "': " + e.what());
+  }
+  if (items.size() != 3) {
+    throw io::InputError(OptionField("--estimate-com"),
+                         "'" + text + "' must be \"x y z\" (3 lengths, in the peg frame)");
+  }
+  Eigen::Vector3d c;
+  for (int k = 0; k < 3; ++k) {
+    try {
+      c(k) = io::ParseQuantity(items[k], io::Quantity::kLength);
+    } catch (const std::invalid_argument& e) {
+      throw io::InputError(OptionField("--estimate-com"), "'" + items[k] + "': " + e.what());
+    }
+  }
+  if (!(c.norm() <= kMaxComOffset)) {
+    throw io::InputError(OptionField("--estimate-com"), "'" + text + "' must be within 1 m");
+  }
+  return c;
+}
+
+}  // namespace
 
 int RunSimulate(const SimulateOptions& options, std::ostream& out) {
   const io::Task task = io::LoadTask(options.task_path);
@@ -42,6 +89,11 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out) {
     if (!(mu >= 0)) throw io::InputError(OptionField("--mu"), "'" + options.mu + "' must be >= 0");
     rollout.mu = mu;
   }
+  if (!options.estimate_mass.empty()) {
+    rollout.estimate_mass_scale = ParseMassScale(options.estimate_mass);
+  }
+  if (!options.estimate_com.empty())
+    rollout.estimate_com_offset = ParseComOffset(options.estimate_com);
   rollout.record_trace = !options.trace_path.empty() || !options.svg_path.empty();
 
   sim::RolloutReport report;
@@ -52,6 +104,8 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out) {
   report.X_NT = rollout.X_NT;
   report.seed = options.seed;
   report.mu = rollout.mu.value_or(0.5 * (task.friction.low + task.friction.high));
+  report.estimate_mass_scale = rollout.estimate_mass_scale;
+  report.estimate_com_offset = rollout.estimate_com_offset;
   report.dimension = task.dimension;
   report.result = sim::RunRollout(task, plan, rollout);
 

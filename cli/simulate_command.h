@@ -15,6 +15,11 @@ struct SimulateOptions {
   std::string offset;  // "dx dy dtheta" (2D) or "dx dy dz droll dpitch dyaw" (3D), units allowed
   unsigned long long seed = 1;
   std::string mu;  // friction of this world; empty: the middle of the task's range
+  // The controller's model of the peg (the plant keeps the true one), as a verify campaign
+  // samples it: its mass and inertia scaled, its centre of mass moved ("x y z" in the peg
+  // frame, units allowed). Empty: the exact model.
+  std::string estimate_mass;
+  std::string estimate_com;
   std::string engine = "native";
   std::string trace_path;  // --trace FILE.csv
   std::string svg_path;    // --svg FILE

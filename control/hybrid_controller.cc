@@ -137,6 +137,10 @@ bool HybridControllerOptions::IsValid(std::string* why) const {
       {"kv_position", kv_position},
       {"kp_orientation", kp_orientation},
       {"kv_orientation", kv_orientation},
+      {"ki_position", ki_position},
+      {"ki_orientation", ki_orientation},
+      {"motion_integral_limit_position", motion_integral_limit_position},
+      {"motion_integral_limit_orientation", motion_integral_limit_orientation},
       {"force_kp", force_kp},
       {"force_ki", force_ki},
       {"moment_kp", moment_kp},
@@ -155,6 +159,16 @@ bool HybridControllerOptions::IsValid(std::string* why) const {
       return fail(std::string(name) + " must be finite and non-negative, got " +
                   std::to_string(value));
     }
+  }
+  if (!(ki_position < kp_position * kv_position) && ki_position > 0) {
+    return fail("ki_position must be below kp_position * kv_position (" +
+                std::to_string(kp_position * kv_position) + " 1/s^3) for a stable loop, got " +
+                std::to_string(ki_position));
+  }
+  if (!(ki_orientation < kp_orientation * kv_orientation) && ki_orientation > 0) {
+    return fail("ki_orientation must be below kp_orientation * kv_orientation (" +
+                std::to_string(kp_orientation * kv_orientation) +
+                " 1/s^3) for a stable loop, got " + std::to_string(ki_orientation));
   }
   for (int i = 0; i < max_joint_torque.size(); ++i) {
     if (!(max_joint_torque(i) > 0)) {  // +inf allowed: no limit on that joint
@@ -217,17 +231,33 @@ void HybridController::SetOptions(HybridControllerOptions options) {
   options_ = std::move(options);
 }
 
+void HybridController::AddMotionIntegral(const Vector6& err, Vector6& f_star_m) {
+  const HybridControllerOptions& o = options_;
+  motion_integral_ += o.control_period * SelectionTimes<6>(setpoint_.omega, err);
+  const double ki[2] = {o.ki_position, o.ki_orientation};
+  const double limit[2] = {o.motion_integral_limit_position, o.motion_integral_limit_orientation};
+  for (int part = 0; part < 2; ++part) {
+    if (ki[part] == 0) continue;
+    auto integral = motion_integral_.segment<3>(3 * part);
+    Vector3d term = ki[part] * integral;
+    if (ClipNorm(term, limit[part])) integral = term / ki[part];  // anti-windup
+    f_star_m.segment<3>(3 * part) -= term;
+  }
+}
+
 void HybridController::SetTask(const TaskSpecification& task) {
   ValidateTaskSpecification(task, model_.planar);
   task_ = task;
   has_task_ = true;
   integral_.setZero();
+  motion_integral_.setZero();
 }
 
 void HybridController::Reset() {
   fault_ = HybridFault::kNone;
   last_safe_tau_.setZero(model_.nv);
   integral_.setZero();
+  motion_integral_.setZero();
   summary_ = HybridStepSummary{};
   summary_.command.setZero(model_.TaskDimension());
 }
@@ -343,6 +373,7 @@ const HybridStepSummary& HybridController::Step(double t,
       pd.acceleration - o.kp_position * err.head<3>() - o.kv_position * (xdot.head<3>() - pd.rate);
   f_star_m.tail<3>() = setpoint_.alpha_d - o.kp_orientation * err.tail<3>() -
                        o.kv_orientation * (xdot.tail<3>() - setpoint_.w_d);
+  if (o.ki_position > 0 || o.ki_orientation > 0) AddMotionIntegral(err, f_star_m);
 
   // The sensed wrench, from (S, in S) to (O, in W): f_W = R_WS f_S, m_O = R_WS m_S +
   // (p_WS − p_WO) × f_W.

@@ -37,6 +37,20 @@ struct HybridControllerOptions {
   double kv_position = 40;      // 1/s
   double kp_orientation = 400;  // 1/s²
   double kv_orientation = 40;   // 1/s
+  // Integral action on the motion directions, beyond eq. 15: F*_m −= k_i ∫ Ω (x − x_d) dt.
+  // Eq. 15 leaves a static error wherever the model's μ0 + p0 is wrong: a centre of mass
+  // e off makes a moment error m g e, and for a light peg under k_p = 400/s² a 0.5 mm error
+  // tilts it by m g e / (k_p I) ≈ 2° — four times a typical θ_u (docs/control.md). The
+  // integral removes it with time constant about k_p / k_i. Default 0: eq. 15 as written; a
+  // task's controller runs with 2000/s³ (io/task.h). Stable while k_i < k_p k_v (Routh–
+  // Hurwitz for s³ + k_v s² + k_p s + k_i). The integral starts at zero with every task
+  // (SetTask), integrates only where Ω selects motion, and |k_i ∫| is clamped (anti-windup)
+  // to the limits below: a whole g of acceleration, and its angular counterpart for a
+  // centre of mass a few cm off on a light part.
+  double ki_position = 0;                          // 1/s³
+  double ki_orientation = 0;                       // 1/s³
+  double motion_integral_limit_position = 10;      // m/s²
+  double motion_integral_limit_orientation = 100;  // rad/s²
 
   // F*_a = w_D + k_p (w_D − w_s) + k_i ∫ Ω̃ (w_D − w_s) dt, for the force (N) and the moment
   // about O (N m) separately; w_s is the sensed wrench moved to O.
@@ -139,6 +153,8 @@ class HybridController {
   void ComputeCommand(const Vector6& f_star_m, const Vector6& f_star_a, const Vector6& f_star_s,
                       const VectorX* qdd0);
   const HybridStepSummary& Hold(HybridFault fault, Eigen::Ref<Eigen::VectorXd> tau);
+  // F*_m −= k_i ∫ Ω e dt, with the integral advanced by this step's error and clamped.
+  void AddMotionIntegral(const Vector6& err, Vector6& f_star_m);
   // Validates `options` against the model; returns the controlled frame's index.
   int CheckOptions(const HybridControllerOptions& options) const;
 
@@ -155,8 +171,9 @@ class HybridController {
   mutable bool published_os_current_ = true;  // before any Step: both are the empty model
   VectorX step_v_;                            // the last Step's q̇
   TaskSetpoint setpoint_;
-  Vector6 integral_ = Vector6::Zero();  // ∫ Ω̃ (w_D − w_s) dt (N s, N m s)
-  VectorX tau_;                         // this step's command
+  Vector6 integral_ = Vector6::Zero();         // ∫ Ω̃ (w_D − w_s) dt (N s, N m s)
+  Vector6 motion_integral_ = Vector6::Zero();  // ∫ Ω (x − x_d) dt (m s, rad s)
+  VectorX tau_;                                // this step's command
   VectorX last_safe_tau_;
   VectorX scratch_;
   HybridFault fault_ = HybridFault::kNone;

@@ -23,6 +23,8 @@ constexpr std::array<FailureReason, 7> kFailureReasons = {
 void ApplyGains(const ControllerGains& gains, HybridControllerOptions& options) {
   options.kp_position = gains.kp_position;
   options.kv_position = gains.kv_position;
+  options.ki_position = gains.ki_position;
+  options.ki_orientation = gains.ki_orientation;
   options.kp_orientation = gains.kp_orientation;
   options.kv_orientation = gains.kv_orientation;
   options.force_kp = gains.force_kp;

@@ -407,19 +407,22 @@ FrameRule ReadFrame(const Reader& r, const Json& j, const std::string& path) {
 }
 
 // The JSON key of each gain, and its member: one table for reading, checking and writing.
-constexpr std::array<std::string_view, 10> kGainKeys = {"kp_position_per_s2",
+constexpr std::array<std::string_view, 12> kGainKeys = {"kp_position_per_s2",
                                                         "kv_position_per_s",
                                                         "kp_orientation_per_s2",
                                                         "kv_orientation_per_s",
+                                                        "ki_position_per_s3",
+                                                        "ki_orientation_per_s3",
                                                         "force_kp",
                                                         "force_ki_per_s",
                                                         "moment_kp",
                                                         "moment_ki_per_s",
                                                         "kvf_force_per_s",
                                                         "kvf_moment_per_s"};
-constexpr std::array<double ControllerGains::*, 10> kGainMembers = {
+constexpr std::array<double ControllerGains::*, 12> kGainMembers = {
     &ControllerGains::kp_position,    &ControllerGains::kv_position,
     &ControllerGains::kp_orientation, &ControllerGains::kv_orientation,
+    &ControllerGains::ki_position,    &ControllerGains::ki_orientation,
     &ControllerGains::force_kp,       &ControllerGains::force_ki,
     &ControllerGains::moment_kp,      &ControllerGains::moment_ki,
     &ControllerGains::kvf_force,      &ControllerGains::kvf_moment};
@@ -728,6 +731,17 @@ void CheckGains(const Reader& r, const ControllerGains& g, const std::string& pa
   for (size_t i = 0; i < kGainKeys.size(); ++i) {
     CheckNonNegative(r, g.*kGainMembers[i], Join(path, kGainKeys[i]));
   }
+  // The motion loop s³ + k_v s² + k_p s + k_i is stable only while k_i < k_p k_v.
+  const auto check_loop = [&](double ki, double kp, double kv, const char* key, const char* rule) {
+    if (ki > 0 && !(ki < kp * kv)) {
+      r.Fail(Join(path, key), ShowNumber(ki) + ": must be below " + rule + " = " +
+                                  ShowNumber(kp * kv) + " for a stable loop (or 0 for none)");
+    }
+  };
+  check_loop(g.ki_position, g.kp_position, g.kv_position, "ki_position_per_s3",
+             "kp_position_per_s2 x kv_position_per_s");
+  check_loop(g.ki_orientation, g.kp_orientation, g.kv_orientation, "ki_orientation_per_s3",
+             "kp_orientation_per_s2 x kv_orientation_per_s");
 }
 
 void CheckCertificate(const Reader& r, const std::string& text, const std::string& path) {

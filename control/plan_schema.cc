@@ -331,11 +331,13 @@ struct GainKey {
   double ControllerGains::*member;
   const char* unit;
 };
-constexpr std::array<GainKey, 10> kGains = {{
+constexpr std::array<GainKey, 12> kGains = {{
     {"kp_position_per_s2", &ControllerGains::kp_position, "1/s^2"},
     {"kv_position_per_s", &ControllerGains::kv_position, "1/s"},
     {"kp_orientation_per_s2", &ControllerGains::kp_orientation, "1/s^2"},
     {"kv_orientation_per_s", &ControllerGains::kv_orientation, "1/s"},
+    {"ki_position_per_s3", &ControllerGains::ki_position, "1/s^3"},
+    {"ki_orientation_per_s3", &ControllerGains::ki_orientation, "1/s^3"},
     {"force_kp", &ControllerGains::force_kp, "dimensionless"},
     {"force_ki_per_s", &ControllerGains::force_ki, "1/s"},
     {"moment_kp", &ControllerGains::moment_kp, "dimensionless"},

@@ -53,6 +53,10 @@ struct ControllerGains {
   double kv_position = 40;      // 1/s
   double kp_orientation = 400;  // 1/s²
   double kv_orientation = 40;   // 1/s
+  // Integral action on the motion directions (control/hybrid_controller.h says why a task
+  // runs with it while the controller's own default is eq. 15 as written).
+  double ki_position = 2000;     // 1/s³
+  double ki_orientation = 2000;  // 1/s³
   double force_kp = 0;          // dimensionless
   double force_ki = 10;         // 1/s
   double moment_kp = 0;         // dimensionless

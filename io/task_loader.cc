@@ -19,6 +19,7 @@
 #include <numbers>
 #include <optional>
 #include <span>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -49,25 +50,29 @@ constexpr auto kBaseKeys = std::to_array<std::string_view>({"shape", "radius", "
 constexpr auto kContactKeys = std::to_array<std::string_view>({"friction"});
 constexpr auto kUncertaintyKeys = std::to_array<std::string_view>({"position", "orientation"});
 constexpr auto kControllerKeys = std::to_array<std::string_view>(
-    {"rate", "kp_position", "kv_position", "kp_orientation", "kv_orientation", "force_kp",
-     "force_ki", "moment_kp", "moment_ki", "kvf_force", "kvf_moment"});
+    {"rate", "kp_position", "kv_position", "kp_orientation", "kv_orientation", "ki_position",
+     "ki_orientation", "force_kp", "force_ki", "moment_kp", "moment_ki", "kvf_force",
+     "kvf_moment"});
 constexpr auto kLimitsKeys = std::to_array<std::string_view>({"force", "moment", "time"});
 constexpr auto kSuccessKeys =
     std::to_array<std::string_view>({"depth", "tilt", "sliding", "flush_tilt"});
 
 // Each gain's key (its ControllerGains field name, after "rate" in kControllerKeys) and unit:
-// the kp of a motion loop multiplies an error (1/s²), a kv or kvf a velocity (1/s), a force
+// the kp of a motion loop multiplies an error (1/s²), its ki the error's integral (1/s³), a kv
+// or kvf a velocity (1/s), a force
 // or moment ki an integral over time (1/s); a force or moment kp is a ratio of wrenches.
 struct GainKey {
   std::string_view key;
   double ControllerGains::*member;
   Quantity quantity;
 };
-constexpr std::array<GainKey, 10> kGainKeys = {{
+constexpr std::array<GainKey, 12> kGainKeys = {{
     {"kp_position", &ControllerGains::kp_position, Quantity::kFrequencySquared},
     {"kv_position", &ControllerGains::kv_position, Quantity::kFrequency},
     {"kp_orientation", &ControllerGains::kp_orientation, Quantity::kFrequencySquared},
     {"kv_orientation", &ControllerGains::kv_orientation, Quantity::kFrequency},
+    {"ki_position", &ControllerGains::ki_position, Quantity::kFrequencyCubed},
+    {"ki_orientation", &ControllerGains::ki_orientation, Quantity::kFrequencyCubed},
     {"force_kp", &ControllerGains::force_kp, Quantity::kDimensionless},
     {"force_ki", &ControllerGains::force_ki, Quantity::kFrequency},
     {"moment_kp", &ControllerGains::moment_kp, Quantity::kDimensionless},
@@ -369,6 +374,24 @@ TaskController ParseController(MapReader& map) {
   for (const GainKey& gain : kGainKeys) {
     double& value = controller.gains.*gain.member;
     value = OptionalNonNegative(map, gain.key, gain.quantity, value);
+  }
+  // A PID loop s³ + k_v s² + k_p s + k_i is stable only while k_i < k_p k_v (Routh–Hurwitz).
+  const ControllerGains& g = controller.gains;
+  const struct {
+    std::string_view ki, kp, kv;
+    double ki_value, kp_value, kv_value;
+  } loops[] = {
+      {"ki_position", "kp_position", "kv_position", g.ki_position, g.kp_position, g.kv_position},
+      {"ki_orientation", "kp_orientation", "kv_orientation", g.ki_orientation, g.kp_orientation,
+       g.kv_orientation}};
+  for (const auto& loop : loops) {
+    if (loop.ki_value > 0 && !(loop.ki_value < loop.kp_value * loop.kv_value)) {
+      std::ostringstream why;
+      why << loop.ki_value << " 1/s^3 must be below " << loop.kp << " x " << loop.kv << " = "
+          << loop.kp_value * loop.kv_value
+          << " 1/s^3 for a stable loop (lower it, or set it to 0 for none)";
+      map.Fail(loop.ki, why.str());
+    }
   }
   map.Finish();
   return controller;

@@ -29,7 +29,7 @@ constexpr HoleShape kHoleShapes[] = {HoleShape::kSlot, HoleShape::kRound, HoleSh
 constexpr Quantity kQuantities[] = {
     Quantity::kLength,       Quantity::kAngle, Quantity::kMass,      Quantity::kForce,
     Quantity::kMoment,       Quantity::kTime,  Quantity::kFrequency, Quantity::kFrequencySquared,
-    Quantity::kDimensionless};
+    Quantity::kFrequencyCubed, Quantity::kDimensionless};
 
 // What the loader demands of a number beyond being finite. The schema applies it to plain
 // numbers only: "-1 mm" is left to the loader (see task_schema.h).
@@ -234,6 +234,8 @@ Json ControllerSection() {
       {"kv_position", {g.kv_position, Quantity::kFrequency}},
       {"kp_orientation", {g.kp_orientation, Quantity::kFrequencySquared}},
       {"kv_orientation", {g.kv_orientation, Quantity::kFrequency}},
+      {"ki_position", {g.ki_position, Quantity::kFrequencyCubed}},
+      {"ki_orientation", {g.ki_orientation, Quantity::kFrequencyCubed}},
       {"force_kp", {g.force_kp, Quantity::kDimensionless}},
       {"force_ki", {g.force_ki, Quantity::kFrequency}},
       {"moment_kp", {g.moment_kp, Quantity::kDimensionless}},

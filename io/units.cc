@@ -50,6 +50,8 @@ constexpr Unit kUnits[] = {
     {"1/s", Quantity::kFrequency, 1.0},
     {"1/s^2", Quantity::kFrequencySquared, 1.0},
     {"1/s\u00B2", Quantity::kFrequencySquared, 1.0},  // 1/s², SUPERSCRIPT TWO
+    {"1/s^3", Quantity::kFrequencyCubed, 1.0},
+    {"1/s\u00B3", Quantity::kFrequencyCubed, 1.0},  // 1/s³, SUPERSCRIPT THREE
 };
 // clang-format on
 
@@ -124,6 +126,7 @@ std::string_view ToString(Quantity quantity) {
     case Quantity::kTime: return "time";
     case Quantity::kFrequency: return "frequency";
     case Quantity::kFrequencySquared: return "squared frequency";
+    case Quantity::kFrequencyCubed: return "cubed frequency";
     case Quantity::kDimensionless: return "dimensionless number";
   }
   FM_DEMAND(false, "unknown Quantity");
@@ -139,6 +142,7 @@ std::string_view SiUnit(Quantity quantity) {
     case Quantity::kTime: return "s";
     case Quantity::kFrequency: return "1/s";
     case Quantity::kFrequencySquared: return "1/s^2";
+    case Quantity::kFrequencyCubed: return "1/s^3";
     case Quantity::kDimensionless: return "";
   }
   FM_DEMAND(false, "unknown Quantity");

@@ -17,12 +17,14 @@ enum class Quantity {
   kTime,
   kFrequency,         // rates and the gains that multiply a velocity (1/s)
   kFrequencySquared,  // the gains that multiply a position or angle error (1/s²)
+  kFrequencyCubed,    // the gains that multiply a time integral of such an error (1/s³)
   kDimensionless,
 };
 
 // "length", "angle", ... for messages.
 std::string_view ToString(Quantity quantity);
-// The SI unit symbol: "m", "rad", "kg", "N", "N m", "s", "1/s", "1/s^2", "" (dimensionless).
+// The SI unit symbol: "m", "rad", "kg", "N", "N m", "s", "1/s", "1/s^2", "1/s^3", ""
+// (dimensionless).
 std::string_view SiUnit(Quantity quantity);
 // Every unit symbol ParseQuantity accepts for `quantity`, in the order of the unit table
 // (empty for kDimensionless), e.g. for a schema or a help text that must not drift from it.
@@ -32,7 +34,7 @@ std::vector<std::string_view> UnitSymbols(Quantity quantity);
 // Parses `text` as a number with an optional unit of the given quantity and returns it in SI.
 // Accepted units: length m, cm, mm, um, µm; angle rad, mrad, deg, °; mass kg, g; force N;
 // moment "N m", N·m, N*m, Nm; time s, ms; frequency Hz, kHz, 1/s; squared frequency 1/s^2,
-// 1/s². A number with no unit is SI.
+// 1/s²; cubed frequency 1/s^3, 1/s³. A number with no unit is SI.
 // Throws std::invalid_argument with a message naming the problem (malformed number, unknown
 // unit, unit of the wrong quantity, non-finite value), without file context: the caller adds
 // that.

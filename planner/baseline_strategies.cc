@@ -143,6 +143,8 @@ PlanResult PlanPassiveCompliance(const io::Task& task, const PlanOptions& /*opti
   control::ControllerGains soft = plan.controller.gains;
   soft.kp_position = soft.kp_orientation = kCompliantKp;
   soft.kv_position = soft.kv_orientation = kCompliantKv;
+  // A passive compliance (an RCC) is a spring: no integral action to wind up against a jam.
+  soft.ki_position = soft.ki_orientation = 0;
   comply.gains = soft;
   comply.guards = {
       DisplacementGuard(-s.up, distance, "success"),

@@ -52,6 +52,10 @@ std::string RolloutJson(const RolloutReport& report, const control::Plan& plan) 
   doc["seed"] = report.seed;
   doc["mu"] = JsonNumber(report.mu);
   doc["offset"] = OffsetJson(report);
+  const Eigen::Vector3d& c = report.estimate_com_offset;
+  doc["controller_model"] = {
+      {"mass_scale", JsonNumber(report.estimate_mass_scale)},
+      {"com_offset_m", {JsonNumber(c.x()), JsonNumber(c.y()), JsonNumber(c.z())}}};
   doc["outcome"] = r.success ? "success" : "failure";
   doc["reason"] = r.success ? Json(nullptr) : Json(std::string(control::ToString(r.reason)));
   doc["detail"] = r.detail;
@@ -97,6 +101,13 @@ std::string RolloutText(const RolloutReport& report, const control::Plan& plan) 
         << io::FormatAngle(report.offset[4]) << ", dyaw " << io::FormatAngle(report.offset[5]);
   }
   out << "\n  friction mu " << io::FormatSignificant(report.mu) << ", seed " << report.seed << "\n";
+  if (report.estimate_mass_scale != 1 || !report.estimate_com_offset.isZero(0)) {
+    const Eigen::Vector3d& c = report.estimate_com_offset;
+    out << "  controller's model of the peg: mass x"
+        << io::FormatSignificant(report.estimate_mass_scale) << ", centre of mass moved by ("
+        << io::FormatLength(c.x()) << ", " << io::FormatLength(c.y()) << ", "
+        << io::FormatLength(c.z()) << ")\n";
+  }
   out << "outcome: " << (r.success ? "success" : "failure");
   if (!r.success) out << " (" << control::ToString(r.reason) << ")";
   out << "\n  " << r.detail << "\n";

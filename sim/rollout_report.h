@@ -24,6 +24,9 @@ struct RolloutReport {
   Eigen::Isometry3d X_NT = Eigen::Isometry3d::Identity();  // the same offset as a pose
   std::uint64_t seed = 1;
   double mu = 0;
+  // The controller's model error (RolloutOptions::estimate_*): 1 and 0 for the exact model.
+  double estimate_mass_scale = 1;
+  Eigen::Vector3d estimate_com_offset = Eigen::Vector3d::Zero();  // m, in P
   int dimension = 2;
   RolloutResult result;
 };

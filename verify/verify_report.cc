@@ -26,15 +26,19 @@ Json DistributionJson(const Distribution& d) {
               {"max", JsonNumber(d.max)}};
 }
 
-// The world of a trial as `simulate` takes it: the offset pose and the friction; the
-// sensor's stream is its seed. The model error has no simulate option: a replay runs with
-// the exact model (the report says so).
+// The world of a trial as `simulate` takes it: the offset pose, the friction and the
+// controller's model error; the sensor's stream is its seed.
 std::string ReplayLine(const SampledWorld& w, const std::string& task, const std::string& plan) {
   std::ostringstream line;
   line << std::setprecision(17) << "finemotion simulate " << task << " --plan " << plan
        << " --offset \"";
   for (std::size_t k = 0; k < w.offset_pose.size(); ++k) line << (k ? " " : "") << w.offset_pose[k];
   line << "\" --mu " << w.mu << " --seed " << w.sensor_seed;
+  if (w.mass_scale != 1) line << " --estimate-mass " << w.mass_scale;
+  if (!w.com_offset.isZero(0)) {
+    line << " --estimate-com \"" << w.com_offset.x() << " " << w.com_offset.y() << " "
+         << w.com_offset.z() << "\"";
+  }
   return line.str();
 }
 
@@ -239,12 +243,12 @@ std::string CampaignReportText(const CampaignResult& result) {
     if (!any_failure) continue;
     const std::string plan =
         outcomes.plan_source == "planned" ? std::string("PLAN.json") : outcomes.plan_source;
-    out << "\n" << s.strategy << ": failed trials, to replay (with the exact model";
+    out << "\n" << s.strategy << ": failed trials, to replay";
     if (outcomes.plan_source == "planned") {
-      out << "; PLAN.json from 'finemotion plan " << result.task_source << " --strategy "
-          << s.strategy << " -o PLAN.json'";
+      out << " (PLAN.json from 'finemotion plan " << result.task_source << " --strategy "
+          << s.strategy << " -o PLAN.json')";
     }
-    out << "):\n";
+    out << ":\n";
     for (std::uint64_t t : s.worst_trials) {
       const TrialOutcome& to = outcomes.trials[t - first];
       if (to.success) continue;

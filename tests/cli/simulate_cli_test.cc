@@ -145,6 +145,11 @@ TEST_F(SimulateCli, PlansThatDoNotFitExitTwoBeforeAnythingRuns) {
   expect_bad(std::string(kPlanar) + " --offset '1 2'", "--offset");
   expect_bad(std::string(kPlanar) + " --engine mujoco", "--engine");
   expect_bad(std::string(kPlanar) + " --mu -1", "--mu");
+  expect_bad(std::string(kPlanar) + " --estimate-mass 0", "--estimate-mass");
+  expect_bad(std::string(kPlanar) + " --estimate-mass heavy", "--estimate-mass");
+  expect_bad(std::string(kPlanar) + " --estimate-com '1 mm 2 mm'", "--estimate-com");
+  expect_bad(std::string(kPlanar) + " --estimate-com '2 m 0 0'", "--estimate-com");
+  expect_bad(std::string(kPlanar) + " --estimate-com '1 kg 0 0'", "--estimate-com");
 }
 
 }  // namespace

@@ -65,6 +65,34 @@ TEST_F(VerifyCli, TakesAPlanFile) {
   EXPECT_EQ(j.at("strategies")[0].at("strategy"), "one_point");
 }
 
+TEST_F(VerifyCli, AFailedTrialsReplayLineReproducesIt) {
+  // A model error far beyond the default makes every trial of this plan miss: the replay
+  // line of trial 1 must give that trial's outcome and time, model error included.
+  const fs::path plan = dir_ / "plan.json", report = dir_ / "report.json";
+  ASSERT_EQ(Run("plan data/tasks/planar_peg_in_hole.yaml -o '" + plan.string() + "'").exit_code, 0);
+  const CliResult r =
+      Run("verify data/tasks/planar_peg_in_hole.yaml --plan '" + plan.string() +
+          "' --trials 2 --mass-error 0.5 --com-error 10mm -o '" + report.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string marker = "trial 1 (";
+  const std::size_t at = r.out.find(marker);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::size_t start = r.out.find("finemotion simulate ", at);
+  const std::size_t end = r.out.find('\n', start);
+  ASSERT_NE(start, std::string::npos);
+  const std::string line = r.out.substr(start, end - start);
+  EXPECT_THAT(line, HasSubstr("--estimate-mass "));
+  EXPECT_THAT(line, HasSubstr("--estimate-com \""));
+  const CliResult replay = Run(line.substr(std::string("finemotion ").size()) + " --json");
+  ASSERT_EQ(replay.exit_code, 1) << replay.err;  // the trial failed
+  const nlohmann::json trial =
+      nlohmann::json::parse(ReadFile(report)).at("strategies")[0].at("outcomes")[1];
+  const nlohmann::json sim = nlohmann::json::parse(replay.out);
+  EXPECT_EQ(sim.at("reason"), trial.at("reason"));
+  EXPECT_EQ(sim.at("time_s"), trial.at("time_s"));
+  EXPECT_EQ(sim.at("max_force_n"), trial.at("max_force_n"));
+}
+
 TEST_F(VerifyCli, ShardsMergeIntoTheWholeCampaignsReport) {
   const fs::path whole = dir_ / "whole.json", a = dir_ / "a.json", b = dir_ / "b.json",
                  merged = dir_ / "merged.json";

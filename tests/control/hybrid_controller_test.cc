@@ -263,6 +263,71 @@ TEST(HybridController, NonFiniteInputHoldsTheLastCommandAndLatchesAFault) {
   EXPECT_NE(held, tau);
 }
 
+// Holds the free body still under gravity with a controller whose centre of mass is off by
+// `com_error` (in L) and returns the orientation error (rotation vector, rad) after
+// `seconds`.
+Eigen::Vector3d HoldWithWrongCentreOfMass(const Eigen::Vector3d& com_error, double ki,
+                                          double seconds) {
+  constexpr double kHoldPeriod = 1e-3;  // s: the static balance needs no finer step
+  const MassProperties plant_mass = DefaultFreeBodyMass();
+  MassProperties estimate = plant_mass;
+  estimate.com += com_error;
+  Plant plant(MakeFreeBody(plant_mass), FreeBodyAt(Eigen::Vector3d(0, 0, 0.1)));
+  plant.h = kHoldPeriod;
+  HybridControllerOptions options = Options(20, 1);
+  options.control_period = kHoldPeriod;
+  options.ki_position = options.ki_orientation = ki;
+  HybridController controller(MakeFreeBody(estimate), options);
+  TaskSpecification task;
+  task.position.start = Eigen::Vector3d(0, 0, 0.1);  // O at the body origin, held there
+  controller.SetTask(task);
+  Eigen::VectorXd tau(6);
+  Vector6 err = Vector6::Zero();
+  const int steps = static_cast<int>(std::lround(seconds / kHoldPeriod));
+  for (int k = 0; k < steps; ++k) {
+    const HybridStepSummary& s =
+        controller.Step(k * kHoldPeriod, plant.q, plant.v, Vector6::Zero(), tau);
+    EXPECT_EQ(s.fault, HybridFault::kNone);
+    err = s.pose_error;
+    plant.Step(tau, Eigen::VectorXd::Zero(6));
+  }
+  return err.tail<3>();
+}
+
+TEST(HybridController, IntegralMotionActionRemovesTheStaticErrorOfAWrongCentreOfMass) {
+  // Static balance of eq. 15 with a wrong model: the controller computes the gravity moment
+  // about O with its centre of mass p̂_C = p_C + e_c, off by e_c × m g, and Λ̂ F*_m must make up
+  // the difference: Λ̂ F*_m = (0, e_c × m g). For a free body the rotational block of Λ̂⁻¹ is
+  // Î_cm⁻¹ (a pure moment turns it about its centre of mass), and F*_m = −k_p e when still, so
+  // the tilt is e = −Î_cm⁻¹ (e_c × m g) / k_p.
+  const MassProperties mass = DefaultFreeBodyMass();
+  const Eigen::Vector3d com_error(0.0005, 0, 0);  // m, horizontal: a gravity moment error
+  constexpr double kKp = 400;                     // 1/s², Options(20, 1)
+  const Eigen::Vector3d gravity_force(0, 0, -9.81 * mass.mass);
+  const Eigen::Vector3d expected =
+      -mass.inertia_com.inverse() * com_error.cross(gravity_force) / kKp;
+  const Eigen::Vector3d without = HoldWithWrongCentreOfMass(com_error, 0, 3);
+  EXPECT_LT((without - expected).norm(), 0.02 * expected.norm())
+      << without.transpose() << " vs " << expected.transpose();
+  // With k_i = 2000/s³ (time constant about k_p / k_i = 0.2 s) the error is gone after 3 s.
+  const Eigen::Vector3d with = HoldWithWrongCentreOfMass(com_error, 2000, 3);
+  EXPECT_LT(with.norm(), 1e-3 * expected.norm()) << with.transpose();
+}
+
+TEST(HybridController, IntegralMotionGainMustKeepTheLoopStable) {
+  HybridControllerOptions options = Options(20, 1);  // k_p k_v = 16 000/s³
+  std::string why;
+  options.ki_position = 15000;
+  EXPECT_TRUE(options.IsValid(&why)) << why;
+  options.ki_position = 16000;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("ki_position"), std::string::npos) << why;
+  options.ki_position = 0;
+  options.ki_orientation = 1e6;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("ki_orientation"), std::string::npos) << why;
+}
+
 TEST(HybridController, SaturationAndAntiWindup) {
   // The free body at rest in free space, force control along z toward f_D = −10 N: nothing
   // is touched, so the sensed force stays 0 and the error stays −10 N. With max_force 12 N

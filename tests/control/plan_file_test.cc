@@ -151,6 +151,7 @@ Plan EveryKindPlan() {
   plan.limits = PlanLimits{std::numbers::pi, 1e-3, 10};
   plan.controller.rate_hz = 2000;
   plan.controller.gains.kp_position = 1.0 / 7;
+  plan.controller.gains.ki_position = 1.0 / 3;  // below k_p k_v = 40 / 7: a stable loop
 
   Phase a;
   a.name = "a";
@@ -378,6 +379,12 @@ const BadPlan kBadPlans[] = {
      "true or false"},
     {"negative gain", "/phases/1/gains/kvf_force_per_s", "-1", "phases[1].gains.kvf_force_per_s",
      ">= 0"},
+    // 400/s² × 40/s = 16 000/s³: Routh–Hurwitz's bound on the integral motion gain.
+    {"unstable integral gain", "/controller/gains", R"({"ki_position_per_s3": 16000})",
+     "controller.gains.ki_position_per_s3", "below kp_position_per_s2 x kv_position_per_s"},
+    {"soft phase under the default integral gain", "/phases/1/gains",
+     R"({"kp_orientation_per_s2": 25, "kv_orientation_per_s": 10})",
+     "phases[1].gains.ki_orientation_per_s3", "= 250 for a stable loop"},
     {"unknown gain", "/controller/gains", R"({"kp": 1})", "controller.gains.kp", "unknown key"},
     {"zero rate", "/controller/rate_hz", "0", "controller.rate_hz", "> 0"},
     {"negative limit", "/limits/time_s", "-1", "limits.time_s", "> 0"},

@@ -272,6 +272,8 @@ TEST(ParseTaskTest, ReadsEveryRunSectionKeyInItsUnit) {
                            "  kv_position: 60 1/s\n"
                            "  kp_orientation: 100 1/s\u00B2\n"
                            "  kv_orientation: 20 Hz\n"
+                           "  ki_position: 3000 1/s^3\n"
+                           "  ki_orientation: 500 1/s\u00B3\n"
                            "  force_kp: 0.5\n"
                            "  force_ki: 5 1/s\n"
                            "  moment_kp: 0.25\n"
@@ -288,6 +290,8 @@ TEST(ParseTaskTest, ReadsEveryRunSectionKeyInItsUnit) {
   EXPECT_EQ(g.kv_position, 60.0);
   EXPECT_EQ(g.kp_orientation, 100.0);
   EXPECT_EQ(g.kv_orientation, 20.0);
+  EXPECT_EQ(g.ki_position, 3000.0);
+  EXPECT_EQ(g.ki_orientation, 500.0);
   EXPECT_EQ(g.force_kp, 0.5);
   EXPECT_EQ(g.force_ki, 5.0);
   EXPECT_EQ(g.moment_kp, 0.25);
@@ -648,7 +652,8 @@ std::vector<BadInput> BadInputs() {
        19, "did you mean 'kp_position'?"},
       {"ControllerIsScalar", planar + "controller: fast\n", "controller", 18,
        "expects a map with keys rate, kp_position, kv_position, kp_orientation, "
-       "kv_orientation, force_kp, force_ki, moment_kp, moment_ki, kvf_force, kvf_moment, got "
+       "kv_orientation, ki_position, ki_orientation, force_kp, force_ki, moment_kp, moment_ki, "
+       "kvf_force, kvf_moment, got "
        "'fast'"},
       {"RateZero", planar + "controller: {rate: 0 Hz}\n", "controller.rate", 18,
        "0 Hz must be positive"},
@@ -679,6 +684,13 @@ std::vector<BadInput> BadInputs() {
        "'.inf': not a finite number"},
       {"GainNotANumber", planar + "controller: {kvf_moment: high}\n", "controller.kvf_moment", 18,
        "'high': not a number; expects a frequency"},
+      // An integral motion gain at or past Routh–Hurwitz's bound k_p k_v (400 x 40 here).
+      {"KiPositionUnstable", planar + "controller: {ki_position: 16000 1/s^3}\n",
+       "controller.ki_position", 18,
+       "16000 1/s^3 must be below kp_position x kv_position = 16000 1/s^3 for a stable loop"},
+      {"SoftKpLeavesDefaultKiUnstable", planar + "controller: {kp_orientation: 50 1/s^2}\n",
+       "controller.ki_orientation", 18,
+       "2000 1/s^3 must be below kp_orientation x kv_orientation = 2000 1/s^3"},
 
       // limits: each > 0.
       {"LimitsTypo", planar + "limits: {forse: 20 N}\n", "limits.forse", 18,

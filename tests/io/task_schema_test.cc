@@ -47,6 +47,8 @@ constexpr std::string_view kEveryKey =
     "  kv_position: 60 1/s\n"
     "  kp_orientation: 100 1/s\u00B2\n"
     "  kv_orientation: 20 Hz\n"
+    "  ki_position: 3000 1/s^3\n"
+    "  ki_orientation: 500 1/s\u00B3\n"
     "  force_kp: 0.5\n"
     "  force_ki: 5 1/s\n"
     "  moment_kp: 0\n"
