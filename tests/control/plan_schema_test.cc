@@ -302,6 +302,7 @@ std::vector<Plan> EveryKindPlans() {
   base.limits = PlanLimits{20, 1, 10};
   base.controller.rate_hz = 2000;
   base.controller.gains.kp_position = 1.0 / 7;
+  base.controller.gains.ki_position = 1.0 / 3;  // below k_p k_v = 40 / 7: a stable loop
   base.phases = EveryKindPhases();
   base.certificate = R"({"strategy_margin":0.5})";
 
