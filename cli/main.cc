@@ -310,11 +310,14 @@ that replays each (with the exact model: simulate has no model error). JSON keys
 (finemotion.verify/1): trials, successes, success_rate, wilson95 [low, high], failures
 {reason: count}, time_s {count, median, p95, max} for the first strategy, the same per
 strategy in strategies[], and timing {wall_s, trials_per_second}. docs/verify.md explains
-each figure.
+each figure. --svg FILE draws it: left, every trial's sampled world (2D: the lateral offset
+dx against the hole's tilt; 3D: dx against dy) coloured by the first strategy's outcome;
+right, a bar per strategy with its success rate and its Wilson 95 % interval.
 
 Examples:
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000
   finemotion verify data/tasks/planar_two_point.yaml --strategy all --trials 200 -o report.json
+  finemotion verify data/tasks/planar_two_point.yaml --strategy all --trials 200 --svg run.svg
   finemotion verify data/tasks/cylinder_peg_in_hole.yaml --plan plan.json --trials 100 --json
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000 --shard 1/2 -o a.json
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000 --shard 2/2 -o b.json
@@ -380,6 +383,11 @@ CLI::App* AddVerify(CLI::App& app, cli::VerifyOptions& options) {
                    "report an uninterrupted one gives)");
   verify->add_flag("--json", options.json, "print the JSON report (finemotion.verify/1)");
   verify->add_option("-o,--output", options.output_path, "also write the JSON report to FILE")
+      ->type_name("FILE");
+  verify
+      ->add_option("--svg", options.svg_path,
+                   "draw the campaign: the sampled offsets coloured by the first strategy's "
+                   "outcome, and every strategy's success rate with its 95 % interval")
       ->type_name("FILE");
   verify->footer(kVerifyFooter);
   return verify;

@@ -21,6 +21,7 @@
 #include "io/units.h"
 #include "planner/strategy.h"
 #include "verify/campaign.h"
+#include "verify/campaign_svg.h"
 #include "verify/report_merge.h"
 #include "verify/verify_report.h"
 
@@ -182,10 +183,12 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
   const verify::CampaignResult result =
       verify::RunCampaign(task, runs, campaign, progress, options.task_path, checkpoint);
   const std::string json = verify::CampaignReportJson(result);
-  if (!options.output_path.empty()) {
-    const std::vector<io::FileContents> files = {{options.output_path, json}};
-    io::WriteFilesAtomically(files);
+  std::vector<io::FileContents> files;
+  if (!options.output_path.empty()) files.push_back({options.output_path, json});
+  if (!options.svg_path.empty()) {
+    files.push_back({options.svg_path, verify::CampaignSvg(result, task)});
   }
+  io::WriteFilesAtomically(files);
   out << (options.json ? json : verify::CampaignReportText(result)) << std::flush;
   // The report is out: the checkpoint has served (a campaign without -o keeps it until its
   // report has been printed).

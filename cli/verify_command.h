@@ -24,6 +24,7 @@ struct VerifyOptions {
   std::string com_error = "0.5 mm";
   bool json = false;
   std::string output_path;  // -o: the JSON report
+  std::string svg_path;     // --svg: the campaign's figure (verify/campaign_svg.h)
   bool progress = true;     // a progress line on stderr when it is a terminal
   // Checkpoints: the finished trials written atomically to this file (default: the -o
   // path + ".checkpoint") every checkpoint_interval seconds, removed when the campaign

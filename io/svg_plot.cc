@@ -126,6 +126,33 @@ std::vector<double> ShownTicks(const PlotAxis& axis, int max_ticks) {
   return SvgPlot::NiceTicks(std::min(a, b), std::max(a, b), max_ticks);
 }
 
+// An axis's ticks: where they go (data units) and what they say.
+struct AxisTicks {
+  std::vector<double> values;
+  std::vector<std::string> labels;
+  bool grid = true;  // categories get none
+};
+
+// `categories` non-empty: category k at the value k.
+AxisTicks TicksOf(const PlotAxis& axis, int max_ticks, const std::vector<std::string>& categories) {
+  AxisTicks ticks;
+  if (!categories.empty()) {
+    ticks.grid = false;
+    for (std::size_t k = 0; k < categories.size(); ++k) {
+      ticks.values.push_back(static_cast<double>(k));
+      ticks.labels.push_back(categories[k]);
+    }
+    return ticks;
+  }
+  const std::vector<double> shown = ShownTicks(axis, max_ticks);
+  const int digits = LabelDigits(shown);
+  for (const double label : shown) {
+    ticks.values.push_back(label / axis.scale);
+    ticks.labels.push_back(FormatSignificant(label, digits));
+  }
+  return ticks;
+}
+
 void DemandAxis(const PlotAxis& axis) {
   FM_DEMAND(std::isfinite(axis.min) && std::isfinite(axis.max), "plot axis range not finite");
   FM_DEMAND(axis.max > axis.min, "plot axis needs max > min");
@@ -162,41 +189,47 @@ Eigen::Vector2d SvgPlot::ToPixel(double x, double y) const {
   return {left_ + u * (right_ - left_), bottom_ - v * (bottom_ - top_)};
 }
 
+void SvgPlot::SetXCategories(std::vector<std::string> names) {
+  FM_DEMAND(names.empty() || (x_.min <= 0 && static_cast<double>(names.size() - 1) <= x_.max),
+            "the x range must hold every category");
+  x_categories_ = std::move(names);
+}
+
 void SvgPlot::DrawAxes() {
   // Ticks are nice in the units the labels show (value * scale), so a degree axis over
   // radian data still gets 5°, 10°, ... ; for power-of-ten scales this is the same as nice
   // data values. Labels print the nice values themselves, not tick * scale, which would
   // bring back noise such as 1e-5 * 1e6 = 10.000000000000002.
-  const std::vector<double> x_labels =
-      ShownTicks(x_, MaxTicksFor(right_ - left_, kMinXTickSpacingPx));
-  const std::vector<double> y_labels =
-      ShownTicks(y_, MaxTicksFor(bottom_ - top_, kMinYTickSpacingPx));
+  const AxisTicks x_ticks =
+      TicksOf(x_, MaxTicksFor(right_ - left_, kMinXTickSpacingPx), x_categories_);
+  const AxisTicks y_ticks = TicksOf(y_, MaxTicksFor(bottom_ - top_, kMinYTickSpacingPx), {});
   std::vector<double> x_pixels;
-  for (const double label : x_labels) x_pixels.push_back(ToPixel(label / x_.scale, y_.min).x());
+  for (const double value : x_ticks.values) x_pixels.push_back(ToPixel(value, y_.min).x());
   std::vector<double> y_pixels;
-  for (const double label : y_labels) y_pixels.push_back(ToPixel(x_.min, label / y_.scale).y());
+  for (const double value : y_ticks.values) y_pixels.push_back(ToPixel(x_.min, value).y());
 
   writer_.BeginGroup("axes");
   const SvgStyle grid{.stroke = kGridColour};
-  for (const double px : x_pixels) writer_.Line(px, top_, px, bottom_, grid);
-  for (const double py : y_pixels) writer_.Line(left_, py, right_, py, grid);
+  if (x_ticks.grid) {
+    for (const double px : x_pixels) writer_.Line(px, top_, px, bottom_, grid);
+  }
+  if (y_ticks.grid) {
+    for (const double py : y_pixels) writer_.Line(left_, py, right_, py, grid);
+  }
   // The frame after the grid so grid lines at the range ends do not paint over it.
   writer_.Rect(left_, top_, right_ - left_, bottom_ - top_, SvgStyle{.stroke = kFrameColour});
 
   const SvgStyle tick{.stroke = kFrameColour};
-  const int x_digits = LabelDigits(x_labels);
   const SvgTextStyle x_label_style{.size = kTickFontPx, .anchor = "middle"};
-  for (std::size_t i = 0; i < x_labels.size(); ++i) {
+  for (std::size_t i = 0; i < x_pixels.size(); ++i) {
     writer_.Line(x_pixels[i], bottom_, x_pixels[i], bottom_ + kTickLengthPx, tick);
-    writer_.Text(x_pixels[i], bottom_ + kXTickLabelBaselinePx,
-                 FormatSignificant(x_labels[i], x_digits), x_label_style);
+    writer_.Text(x_pixels[i], bottom_ + kXTickLabelBaselinePx, x_ticks.labels[i], x_label_style);
   }
-  const int y_digits = LabelDigits(y_labels);
   const SvgTextStyle y_label_style{.size = kTickFontPx, .anchor = "end"};
-  for (std::size_t i = 0; i < y_labels.size(); ++i) {
+  for (std::size_t i = 0; i < y_pixels.size(); ++i) {
     writer_.Line(left_ - kTickLengthPx, y_pixels[i], left_, y_pixels[i], tick);
-    writer_.Text(left_ - kYTickLabelGapPx, y_pixels[i] + kYTickLabelDropPx,
-                 FormatSignificant(y_labels[i], y_digits), y_label_style);
+    writer_.Text(left_ - kYTickLabelGapPx, y_pixels[i] + kYTickLabelDropPx, y_ticks.labels[i],
+                 y_label_style);
   }
 
   const double centre_x = (left_ + right_) / 2;

@@ -50,6 +50,10 @@ class SvgPlot {
   // Data -> pixel coordinates.
   Eigen::Vector2d ToPixel(double x, double y) const;
 
+  // Makes x a categorical axis (a bar chart's): category k sits at x = k, where its tick and
+  // its name go instead of numeric ticks, and it gets no grid line (a bar is its own guide).
+  // Demands every k within the x range. Call before DrawAxes.
+  void SetXCategories(std::vector<std::string> names);
   void DrawAxes();  // frame, ticks, tick labels, axis titles, figure title, light grid
   void Polyline(const std::vector<Eigen::Vector2d>& data_points, const SvgStyle& style);
   void Polygon(const std::vector<Eigen::Vector2d>& data_points, const SvgStyle& style);
@@ -67,6 +71,7 @@ class SvgPlot {
   SvgWriter& writer_;
   PlotAxis x_;
   PlotAxis y_;
+  std::vector<std::string> x_categories_;  // empty: a numeric x axis
   std::string title_;
   Panel panel_;                         // the part of the canvas this plot owns, px
   double left_, right_, top_, bottom_;  // plot area in px

@@ -17,6 +17,7 @@
 
 #include "tests/cli/cli_fixture.h"
 #include "tests/support/sample_scale.h"
+#include "tests/support/xml.h"
 
 namespace {
 
@@ -156,6 +157,39 @@ TEST_F(VerifyCli, KilledAndResumedGivesTheUninterruptedReport) {
   const CliResult other = Run(campaign + " --resume --checkpoint '" + checkpoint.string() + "'");
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_THAT(other.err, HasSubstr("cannot resume"));
+}
+
+TEST_F(VerifyCli, SvgIsWrittenWithTheReportOrNeither) {
+  const fs::path report = dir_ / "report.json", svg = dir_ / "campaign.svg";
+  const std::string campaign = "verify data/tasks/planar_peg_in_hole.yaml --trials 3";
+  const CliResult r = Run(campaign + " -o '" + report.string() + "' --svg '" + svg.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(report));
+  const auto doc = finemotion::test_support::ParseXml(ReadFile(svg));
+  // One circle per trial in the scatter, one bar for the one strategy.
+  long markers = 0;
+  for (const auto* g : finemotion::test_support::Elements(*doc, "g")) {
+    if (g->Attribute("id") == nullptr) continue;
+    const std::string id = g->Attribute("id");
+    std::vector<const tinyxml2::XMLElement*> found;
+    if (id == "trials") {
+      finemotion::test_support::CollectElements(g, "circle", found);
+      markers = static_cast<long>(found.size());
+    }
+    if (id == "strategy-bars") {
+      finemotion::test_support::CollectElements(g, "rect", found);
+      EXPECT_EQ(found.size(), j.at("strategies").size());
+    }
+  }
+  EXPECT_EQ(markers, j.at("trials").get<long>());
+
+  // A figure that cannot be written leaves the report unwritten too.
+  fs::remove(report);
+  const CliResult bad = Run(campaign + " -o '" + report.string() + "' --svg '" +
+                            (dir_ / "no/such/folder/campaign.svg").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_FALSE(fs::exists(report));
 }
 
 TEST_F(VerifyCli, BadInputExitsTwoWithOneLineAndNoReport) {

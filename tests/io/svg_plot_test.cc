@@ -342,6 +342,32 @@ TEST(SvgPlotTest, DrawAxesLabelsTicksAndTitles) {
   EXPECT_EQ(Elements(*document, "line").size(), 2u * (7 + 6));
 }
 
+TEST(SvgPlotTest, CategoricalAxisNamesEachCategoryAtItsValueWithoutGrid) {
+  SvgWriter svg(kCanvasWidth, kCanvasHeight);
+  const std::vector<std::string> names = {"one_point", "spiral_search", "tilted_peg"};
+  SvgPlot plot(svg, Axis(-0.5, 2.5), Axis(0, 1), "");
+  plot.SetXCategories(names);
+  plot.DrawAxes();
+  const auto document = ParseXml(svg.Finish());
+  const std::vector<std::string> texts = Texts(*document);
+  ASSERT_GE(texts.size(), 3u);
+  EXPECT_EQ(std::vector<std::string>(texts.begin(), texts.begin() + 3), names);
+  // Category k at value k: the plot's three equal thirds have their centres there.
+  const double third = (kPlotRight - kPlotLeft) / 3;
+  const auto text_elements = Elements(*document, "text");
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(text_elements[k]->DoubleAttribute("x"), kPlotLeft + (k + 0.5) * third,
+                kWrittenPixelTol);
+  }
+  // No vertical grid line: 3 x ticks, and the y axis's 6 ticks (0, 0.2, ..., 1) with their
+  // grid lines.
+  EXPECT_EQ(Elements(*document, "line").size(), 3u + 2u * 6);
+  // A category outside the range is a caller bug.
+  SvgWriter other(kCanvasWidth, kCanvasHeight);
+  SvgPlot narrow(other, Axis(-0.5, 1.5), Axis(0, 1), "");
+  EXPECT_THROW(narrow.SetXCategories(names), std::logic_error);
+}
+
 TEST(SvgPlotTest, TickLabelsHaveNoSignedZeroOrNoise) {
   SvgWriter svg(kCanvasWidth, kCanvasHeight);
   SvgPlot plot(svg, Axis(-0.3, 0.3), Axis(0, 3e-9, 1e9), "");
