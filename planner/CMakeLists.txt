@@ -17,5 +17,6 @@ finemotion_add_library(planner
     two_point_margin.cc
     whitney.cc
     zone_map.cc
+    zone_map_figure.cc
   PUBLIC_DEPS finemotion::io finemotion::geometry finemotion::control
   PRIVATE_DEPS NLopt::nlopt_cxx)

@@ -10,6 +10,7 @@
 #include "io/detail/json.h"
 #include "io/format.h"
 #include "io/svg_plot.h"
+#include "planner/zone_map_figure.h"
 
 namespace finemotion::planner {
 namespace {
@@ -252,13 +253,6 @@ char ClassChar(EntryClass k) {
   FM_DEMAND(false, "unknown EntryClass");
 }
 
-// Unit and scale for an axis whose largest value is `max_m`.
-std::pair<std::string, double> AxisUnit(double max_m) {
-  if (max_m < 2e-3) return {"µm", 1e6};
-  if (max_m < 2.0) return {"mm", 1e3};
-  return {"m", 1.0};
-}
-
 void AppendCharacterMap(std::ostringstream& out, const ZoneMap& map, const EntryAnalysis& a) {
   // A coarse copy of the map at the task's theta_u: one character per cell.
   ZoneMapSpec spec = map.spec;
@@ -268,8 +262,8 @@ void AppendCharacterMap(std::ostringstream& out, const ZoneMap& map, const Entry
   spec.delta_cells = 16;
   spec.curve_samples = 2;
   const ZoneMap small = CalcZoneMap(spec);
-  const auto [x_unit, x_scale] = AxisUnit(spec.clearance_max);
-  const auto [y_unit, y_scale] = AxisUnit(spec.delta_max);
+  const auto [x_unit, x_scale] = ZoneAxisUnit(spec.clearance_max);
+  const auto [y_unit, y_scale] = ZoneAxisUnit(spec.delta_max);
 
   // The task's cell, if it is inside the map.
   const auto cell_of = [](double v, double lo, double hi, int n) {
@@ -414,97 +408,20 @@ std::string ZoneMapCsv(const ZoneMap& map) {
   return csv.str();
 }
 
-namespace {
-
-// Colours of the classes (regions) and of the theta_u curves (a colour-blind-safe set).
-constexpr const char* kDirectFill = "#a6dba0";
-constexpr const char* kOnePointFill = "#92c5de";
-constexpr const char* kTwoPointFill = "#fddbc7";
-constexpr const char* kSearchFill = "#d9d9d9";
-constexpr const char* kCurveColours[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a",
-                                         "#66a61e", "#e6ab02", "#a6761d", "#666666"};
-
-io::SvgStyle Fill(const char* colour) {
-  io::SvgStyle style;
-  style.fill = colour;
-  return style;
-}
-
-io::SvgStyle Stroke(const char* colour, double width, const char* dash = "") {
-  io::SvgStyle style;
-  style.stroke = colour;
-  style.stroke_width = width;
-  style.dash = dash;
-  return style;
-}
-
-// The region between two curves (lower and upper over the same clearance samples), with
-// the upper one capped at `cap` (the top of the plot), as a closed polygon.
-std::vector<Eigen::Vector2d> Band(const std::vector<double>& x, const std::vector<double>& lower,
-                                  const std::vector<double>& upper, double cap) {
-  std::vector<Eigen::Vector2d> points;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    points.emplace_back(x[k], std::min(lower[k], cap));
-  }
-  for (std::size_t k = x.size(); k-- > 0;) {
-    points.emplace_back(x[k], std::min(upper[k], cap));
-  }
-  return points;
-}
-
-}  // namespace
-
 std::string ZoneMapSvg(const ZoneMap& map, const EntryAnalysis& a, const std::string& source) {
-  const ZoneMapSpec& s = map.spec;
-  const auto [x_unit, x_scale] = AxisUnit(s.clearance_max);
-  const auto [y_unit, y_scale] = AxisUnit(s.delta_max);
   io::SvgWriter svg(760, 540);
   svg.Title("finemotion entry zones: " + source);
-  io::SvgPlot plot(
-      svg,
-      io::PlotAxis{s.clearance_min, s.clearance_max, x_scale,
-                   "radial clearance c_r = R - r [" + x_unit + "]"},
-      io::PlotAxis{s.delta_min, s.delta_max, y_scale, "position uncertainty δ [" + y_unit + "]"},
-      "Entry zones, r = " + FormatLength(a.peg_radius) + ", μ = " + FormatSignificant(a.mu_low) +
-          " (" + source + ")");
-
-  // Regions of the task's theta_u layer, from its curves.
-  const int layer = TaskLayer(map, a.orientation_uncertainty);
-  const ZoneCurves& c = map.curves[layer];
-  const double cap = s.delta_max;
-  const std::vector<double> floor(c.clearance.size(), s.delta_min);
-  const std::vector<double> ceiling(c.clearance.size(), cap);
-  plot.Polygon(Band(c.clearance, floor, c.direct, cap), Fill(kDirectFill));
-  plot.Polygon(Band(c.clearance, c.direct, c.one_point, cap), Fill(kOnePointFill));
-  plot.Polygon(Band(c.clearance, c.one_point, c.two_point, cap), Fill(kTwoPointFill));
-  plot.Polygon(Band(c.clearance, c.two_point, ceiling, cap), Fill(kSearchFill));
-  plot.DrawAxes();
-
+  io::SvgPlot plot(svg, ZoneClearanceAxis(map.spec), ZoneDeltaAxis(map.spec),
+                   "Entry zones, r = " + FormatLength(a.peg_radius) +
+                       ", μ = " + FormatSignificant(a.mu_low) + " (" + source + ")");
   std::vector<io::LegendEntry> legend;
-  const std::string at_task = " (θ_u = " + FormatSignificant(s.theta_unc[layer] * kRadToDeg) + "°)";
-  legend.push_back({"direct entry" + at_task, Fill(kDirectFill), true});
-  legend.push_back({"one-point entry (R)" + at_task, Fill(kOnePointFill), true});
-  legend.push_back({"two-point contact" + at_task, Fill(kTwoPointFill), true});
-  if (c.two_point.front() < cap) {
-    legend.push_back({"search" + at_task, Fill(kSearchFill), true});
-  }
-  for (std::size_t t = 0; t < map.curves.size(); ++t) {
-    const ZoneCurves& curve = map.curves[t];
-    const char* colour = kCurveColours[t % std::size(kCurveColours)];
-    std::vector<Eigen::Vector2d> one_point;
-    std::vector<Eigen::Vector2d> direct;
-    for (std::size_t k = 0; k < curve.clearance.size(); ++k) {
-      one_point.emplace_back(curve.clearance[k], curve.one_point[k]);
-      direct.emplace_back(curve.clearance[k], curve.direct[k]);
-    }
-    plot.Polyline(one_point, Stroke(colour, 2.0));
-    plot.Polyline(direct, Stroke(colour, 1.5, "5 3"));
-    legend.push_back({"θ_u = " + FormatSignificant(curve.theta_unc * kRadToDeg) +
-                          "°: one-point (solid), direct (dashed)",
-                      Stroke(colour, 2.0), false});
+  DrawZoneRegions(plot, map, TaskLayer(map, a.orientation_uncertainty), legend);
+  plot.DrawAxes();
+  for (int t = 0; t < static_cast<int>(map.curves.size()); ++t) {
+    DrawZoneCurves(plot, map, t, legend);
   }
   plot.Marker(a.radial_clearance, a.position_uncertainty,
-              "task: " + std::string(ToString(a.classification)), Stroke("black", 2.0));
+              "task: " + std::string(ToString(a.classification)), ZoneStroke("black", 2.0));
   // The one-point curves rise from the origin: the top-left corner is theirs to leave free.
   plot.Legend(legend, io::LegendCorner::kTopLeft);
   return svg.Finish();
