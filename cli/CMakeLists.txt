@@ -1,9 +1,9 @@
 # The command logic lives in a library so that tests can drive it in-process; main.cc is
 # the only file that includes CLI11 (it costs seconds to compile).
 finemotion_add_library(cli
-  SOURCES contact_command.cc plan_command.cc pose_option.cc robot_command.cc schema_command.cc
-          simulate_command.cc verify_command.cc
-          zones_command.cc
+  SOURCES campaign_options.cc contact_command.cc plan_command.cc pose_option.cc
+          quantity_option.cc robot_command.cc schema_command.cc simulate_command.cc
+          verify_command.cc verify_zone_map.cc zones_command.cc
   PUBLIC_DEPS finemotion::verify finemotion::planner finemotion::sim finemotion::contact finemotion::control
               finemotion::io)
 

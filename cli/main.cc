@@ -314,6 +314,17 @@ each figure. --svg FILE draws it: left, every trial's sampled world (2D: the lat
 dx against the hole's tilt; 3D: dx against dy) coloured by the first strategy's outcome;
 right, a bar per strategy with its success rate and its Wilson 95 % interval.
 
+--zone-map measures the entry zones (the paper's Figure 3) instead: over --grid N x N cells
+of (radial clearance, position uncertainty) — the ranges of 'finemotion zones' — and each
+--theta-unc, every cell's task (hole radius r + c_r, uncertainty delta and theta_u) gets the
+one-point plan, run in --trials-per-cell M worlds; the cell is a measured success when at
+least 99 % succeed (no plan: a failure). The analytic prediction is success for the classes
+direct and one_point. The report gives the agreement (the share of cells where both say the
+same), a character map and every cell that disagrees; JSON (finemotion.zone_map_measured/1)
+with -o or --json, and --svg draws the measured cells over the analytic zones. Planar
+peg_in_hole tasks only; the same bytes for any --threads (JSON timing aside).
+docs/entry-zones.md, "Measured zones", explains it.
+
 Examples:
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000
   finemotion verify data/tasks/planar_two_point.yaml --strategy all --trials 200 -o report.json
@@ -323,6 +334,7 @@ Examples:
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000 --shard 2/2 -o b.json
   finemotion merge a.json b.json -o all.json
   finemotion verify data/tasks/cylinder_peg_in_hole.yaml --trials 10000 -o r.json --resume
+  finemotion verify data/tasks/planar_peg_in_hole.yaml --zone-map --svg measured.svg -o map.json
 Long campaigns: with -o (or --checkpoint FILE) the finished trials are written to
 r.json.checkpoint every few seconds; after an interruption (even SIGKILL) the same command
 with --resume goes on from there, and the report is the one an uninterrupted run writes.
@@ -347,9 +359,9 @@ CLI::App* AddVerify(CLI::App& app, cli::VerifyOptions& options) {
                        cli::StrategyHelp())
       ->capture_default_str()
       ->type_name("NAME");
-  verify->add_option("--trials", options.trials, "number of sampled worlds")
-      ->capture_default_str()
-      ->type_name("N");
+  CLI::Option* trials = verify->add_option("--trials", options.trials, "number of sampled worlds")
+                            ->capture_default_str()
+                            ->type_name("N");
   verify->add_option("--seed", options.seed, "campaign seed")->capture_default_str();
   verify->add_option("--threads", options.threads, "worker threads (0: every core)")
       ->capture_default_str()
@@ -387,8 +399,33 @@ CLI::App* AddVerify(CLI::App& app, cli::VerifyOptions& options) {
   verify
       ->add_option("--svg", options.svg_path,
                    "draw the campaign: the sampled offsets coloured by the first strategy's "
-                   "outcome, and every strategy's success rate with its 95 % interval")
+                   "outcome, and every strategy's success rate with its 95 % interval (with "
+                   "--zone-map: the measured cells over the analytic zones)")
       ->type_name("FILE");
+  // The measured zone map: its cells run their own trials, so --trials has no meaning there.
+  CLI::Option* zone_map =
+      verify
+          ->add_flag("--zone-map", options.zone_map.enabled,
+                     "instead of one campaign, measure the entry-zone map: per (clearance, "
+                     "position uncertainty, theta_u) cell the one-point plan in M trials, "
+                     "against the analytic zones")
+          ->excludes(trials);
+  verify->add_option("--grid", options.zone_map.grid, "--zone-map: cells per axis")
+      ->capture_default_str()
+      ->type_name("N")
+      ->needs(zone_map);
+  verify
+      ->add_option("--trials-per-cell", options.zone_map.trials_per_cell,
+                   "--zone-map: trials per cell; a cell is a measured success when >= 99 % "
+                   "succeed")
+      ->capture_default_str()
+      ->type_name("M")
+      ->needs(zone_map);
+  verify
+      ->add_option("--theta-unc", options.zone_map.theta_unc,
+                   "--zone-map: orientation uncertainties, one layer each (default: the task's)")
+      ->type_name("LIST")
+      ->needs(zone_map);
   verify->footer(kVerifyFooter);
   return verify;
 }

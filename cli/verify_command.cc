@@ -11,9 +11,11 @@
 #include <sstream>
 #include <vector>
 
+#include "cli/campaign_options.h"
 #include "cli/exit_codes.h"
 #include "cli/option_field.h"
 #include "cli/plan_command.h"
+#include "cli/verify_zone_map.h"
 #include "control/plan_file.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -30,7 +32,6 @@ namespace {
 
 // Far beyond any campaign a machine finishes: a typo (an extra digit or two) rather than a plan.
 constexpr long kMaxTrials = 100'000'000;
-constexpr int kMaxThreads = 1024;
 
 verify::StrategyRun Planned(const io::Task& task, const std::string& name) {
   planner::PlanOptions plan_options;
@@ -107,32 +108,20 @@ verify::Shard ParseShard(const std::string& text, long trials) {
 }  // namespace
 
 int RunVerify(const VerifyOptions& options, std::ostream& out) {
+  if (options.zone_map.enabled) return RunVerifyZoneMap(options, out);
   const io::Task task = io::LoadTask(options.task_path);
   if (options.trials < 1 || options.trials > kMaxTrials) {
     throw io::InputError(
         OptionField("--trials"),
         std::to_string(options.trials) + " must be between 1 and " + std::to_string(kMaxTrials));
   }
-  if (options.threads < 0 || options.threads > kMaxThreads) {
-    throw io::InputError(OptionField("--threads"), std::to_string(options.threads) +
-                                                       " must be between 0 (every core) and " +
-                                                       std::to_string(kMaxThreads));
-  }
+  CheckThreadsOption(options.threads);
   verify::CampaignOptions campaign;
   if (!options.shard.empty()) campaign.shard = ParseShard(options.shard, options.trials);
   campaign.trials = options.trials;
   campaign.seed = options.seed;
   campaign.threads = options.threads;
-  campaign.model_error.mass = options.mass_error;
-  try {
-    campaign.model_error.com = io::ParseQuantity(options.com_error, io::Quantity::kLength);
-  } catch (const std::invalid_argument& e) {
-    throw io::InputError(OptionField("--com-error"), "'" + options.com_error + "': " + e.what());
-  }
-  std::string why;
-  if (!campaign.model_error.IsValid(&why)) {
-    throw io::InputError(OptionField("--mass-error, --com-error"), why);
-  }
+  campaign.model_error = ParseModelErrorOptions(options.mass_error, options.com_error);
   const std::vector<verify::StrategyRun> runs = ChooseRuns(task, options);
   for (const verify::StrategyRun& run : runs) control::ValidatePlanForTask(run.plan, task);
 

@@ -12,6 +12,14 @@
 
 namespace finemotion::cli {
 
+// --zone-map: the measured entry-zone map (cli/verify_zone_map.h) instead of one campaign.
+struct ZoneMapVerifyOptions {
+  bool enabled = false;
+  int grid = 8;                // --grid: cells per axis
+  long trials_per_cell = 100;  // --trials-per-cell: M
+  std::string theta_unc;       // --theta-unc: comma-separated angles; empty: the task's own
+};
+
 struct VerifyOptions {
   std::string task_path;
   std::string plan_path;          // --plan: a plan file; else --strategy
@@ -32,6 +40,7 @@ struct VerifyOptions {
   std::string checkpoint_path;
   double checkpoint_interval = 5;  // s
   bool resume = false;
+  ZoneMapVerifyOptions zone_map;
 };
 
 // Checks every input before any trial runs (io::InputError, exit 2); returns 0 when the

@@ -6,6 +6,7 @@
 
 #include "cli/exit_codes.h"
 #include "cli/option_field.h"
+#include "cli/quantity_option.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/task_loader.h"
@@ -16,33 +17,6 @@
 
 namespace finemotion::cli {
 namespace {
-
-// A command-line value with a unit; the message names the option.
-double ParseOptionQuantity(std::string_view option, std::string_view text, io::Quantity q) {
-  try {
-    return io::ParseQuantity(text, q);
-  } catch (const std::invalid_argument& e) {
-    throw io::InputError(OptionField(option), "'" + std::string(text) + "': " + e.what());
-  }
-}
-
-std::vector<double> ParseAngleList(std::string_view text) {
-  std::vector<double> angles;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    std::string_view item = text.substr(start, comma - start);
-    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
-    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
-    if (item.empty()) {
-      throw io::InputError(OptionField("--theta-unc"),
-                           "'" + std::string(text) + "': empty item in the list");
-    }
-    angles.push_back(ParseOptionQuantity("--theta-unc", item, io::Quantity::kAngle));
-    start = comma + 1;
-  }
-  return angles;
-}
 
 std::optional<double> ParseOptionalLength(std::string_view option, const std::string& text) {
   if (text.empty()) return std::nullopt;
@@ -70,7 +44,7 @@ int RunZones(const ZonesOptions& options, std::ostream& out) {
   const planner::EntryAnalysis analysis = planner::AnalyzeEntry(task, entry_options);
 
   std::vector<double> theta_unc;
-  if (!options.theta_unc.empty()) theta_unc = ParseAngleList(options.theta_unc);
+  if (!options.theta_unc.empty()) theta_unc = ParseAngleList("--theta-unc", options.theta_unc);
   planner::ZoneMapRange range;
   range.clearance_max = ParseOptionalLength("--max-clearance", options.max_clearance).value_or(0.0);
   range.delta_max = ParseOptionalLength("--max-uncertainty", options.max_uncertainty).value_or(0.0);

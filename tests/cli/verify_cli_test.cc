@@ -26,7 +26,17 @@ using finemotion::test_support::CliResult;
 using finemotion::test_support::ReadFile;
 using ::testing::HasSubstr;
 
-class VerifyCli : public finemotion::test_support::CliTest {};
+class VerifyCli : public finemotion::test_support::CliTest {
+ protected:
+  // `verify ARGS -o OUT` exits 2 with one line holding `fragment` and writes no report.
+  void ExpectBad(const fs::path& out, const std::string& args, const std::string& fragment) {
+    const CliResult res = Run("verify " + args + " -o '" + out.string() + "'");
+    EXPECT_EQ(res.exit_code, 2) << args << "\n" << res.out;
+    EXPECT_NE(res.err.find(fragment), std::string::npos) << args << ": " << res.err;
+    EXPECT_EQ(std::count(res.err.begin(), res.err.end(), '\n'), 1) << res.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+};
 
 TEST_F(VerifyCli, SmallCampaignReportsTheContractKeysForAnyThreadCount) {
   const fs::path one = dir_ / "one.json", two = dir_ / "two.json";
@@ -192,14 +202,56 @@ TEST_F(VerifyCli, SvgIsWrittenWithTheReportOrNeither) {
   EXPECT_FALSE(fs::exists(report));
 }
 
+TEST_F(VerifyCli, ZoneMapWritesTheSameReportForAnyThreadCountAndItsFigure) {
+  const fs::path one = dir_ / "one.json", svg = dir_ / "measured.svg";
+  // 2 x 2 cells, of which the one-point zone holds the lower two: 2 x 2 trials a run.
+  const std::string sweep =
+      "verify data/tasks/planar_peg_in_hole.yaml --zone-map --grid 2 --trials-per-cell 2";
+  const CliResult a =
+      Run(sweep + " --threads 1 -o '" + one.string() + "' --svg '" + svg.string() + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_THAT(a.out, HasSubstr("agreement: "));
+  EXPECT_THAT(a.out, HasSubstr("cells that disagree: "));
+  const CliResult b = Run(sweep + " --threads 2 --json");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  nlohmann::json ja = nlohmann::json::parse(ReadFile(one)), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja.at("format"), "finemotion.zone_map_measured/1");
+  EXPECT_EQ(ja.at("cells").size(), 4u);
+  EXPECT_EQ(ja.at("timing").at("trials"), 4);
+  ja.erase("timing");
+  jb.erase("timing");
+  EXPECT_EQ(ja, jb);
+  const auto doc = finemotion::test_support::ParseXml(ReadFile(svg));
+  EXPECT_STREQ(doc->RootElement()->Name(), "svg");
+}
+
+TEST_F(VerifyCli, ZoneMapBadInputExitsTwoWithOneLineAndNoReport) {
+  const fs::path out = dir_ / "map.json";
+  auto expect_bad = [&](const std::string& args, const std::string& fragment) {
+    ExpectBad(out, args, fragment);
+  };
+  const std::string map = "data/tasks/planar_peg_in_hole.yaml --zone-map";
+  expect_bad(map + " --grid 1", "--grid");
+  expect_bad(map + " --grid 1000", "--grid");
+  expect_bad(map + " --trials-per-cell 0", "--trials-per-cell");
+  expect_bad(map + " --theta-unc '0.5 kg'", "--theta-unc");
+  expect_bad(map + " --theta-unc '100 deg'", "theta");
+  expect_bad(map + " --plan data/plans/planar_one_point.json", "--plan");
+  expect_bad(map + " --strategy all", "--strategy");
+  expect_bad(map + " --shard 1/2", "--shard");
+  expect_bad(map + " --resume", "--resume");
+  expect_bad(map + " --trials 5", "--trials");
+  expect_bad(map + " --threads -1", "--threads");
+  expect_bad(map + " --com-error '1 kg'", "--com-error");
+  expect_bad("data/tasks/cylinder_peg_in_hole.yaml --zone-map", "planar");
+  expect_bad("data/tasks/stacking.yaml --zone-map", "peg_in_hole");
+  expect_bad("data/tasks/planar_peg_in_hole.yaml --grid 4", "--zone-map");
+}
+
 TEST_F(VerifyCli, BadInputExitsTwoWithOneLineAndNoReport) {
   const fs::path out = dir_ / "report.json";
   auto expect_bad = [&](const std::string& args, const std::string& fragment) {
-    const CliResult res = Run("verify " + args + " -o '" + out.string() + "'");
-    EXPECT_EQ(res.exit_code, 2) << args << "\n" << res.out;
-    EXPECT_NE(res.err.find(fragment), std::string::npos) << args << ": " << res.err;
-    EXPECT_EQ(std::count(res.err.begin(), res.err.end(), '\n'), 1) << res.err;
-    EXPECT_FALSE(fs::exists(out)) << args;
+    ExpectBad(out, args, fragment);
   };
   const std::string task = "data/tasks/planar_peg_in_hole.yaml";
   expect_bad(task + " --trials 0", "--trials");

@@ -1,0 +1,20 @@
+#pragma once
+// Quantities typed on the command line (a length or an angle with its unit, or a list of
+// angles), shared by the commands that take them (zones, verify --zone-map) so that they
+// accept and reject the same things.
+
+#include <string_view>
+#include <vector>
+
+#include "io/units.h"
+
+namespace finemotion::cli {
+
+// The value in SI. Throws io::InputError naming `option` for a bad number or unit.
+double ParseOptionQuantity(std::string_view option, std::string_view text, io::Quantity q);
+
+// "0, 0.5 deg, 1 deg": comma-separated angles in SI (rad), in the order given. Throws
+// io::InputError naming `option` for an empty item or a bad angle.
+std::vector<double> ParseAngleList(std::string_view option, std::string_view text);
+
+}  // namespace finemotion::cli
