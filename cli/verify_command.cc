@@ -11,9 +11,11 @@
 #include <sstream>
 #include <vector>
 
+#include "cli/campaign_options.h"
 #include "cli/exit_codes.h"
 #include "cli/option_field.h"
 #include "cli/plan_command.h"
+#include "cli/verify_zone_map.h"
 #include "control/plan_file.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -21,6 +23,7 @@
 #include "io/units.h"
 #include "planner/strategy.h"
 #include "verify/campaign.h"
+#include "verify/campaign_svg.h"
 #include "verify/report_merge.h"
 #include "verify/verify_report.h"
 
@@ -29,7 +32,6 @@ namespace {
 
 // Far beyond any campaign a machine finishes: a typo (an extra digit or two) rather than a plan.
 constexpr long kMaxTrials = 100'000'000;
-constexpr int kMaxThreads = 1024;
 
 verify::StrategyRun Planned(const io::Task& task, const std::string& name) {
   planner::PlanOptions plan_options;
@@ -106,32 +108,20 @@ verify::Shard ParseShard(const std::string& text, long trials) {
 }  // namespace
 
 int RunVerify(const VerifyOptions& options, std::ostream& out) {
+  if (options.zone_map.enabled) return RunVerifyZoneMap(options, out);
   const io::Task task = io::LoadTask(options.task_path);
   if (options.trials < 1 || options.trials > kMaxTrials) {
     throw io::InputError(
         OptionField("--trials"),
         std::to_string(options.trials) + " must be between 1 and " + std::to_string(kMaxTrials));
   }
-  if (options.threads < 0 || options.threads > kMaxThreads) {
-    throw io::InputError(OptionField("--threads"), std::to_string(options.threads) +
-                                                       " must be between 0 (every core) and " +
-                                                       std::to_string(kMaxThreads));
-  }
+  CheckThreadsOption(options.threads);
   verify::CampaignOptions campaign;
   if (!options.shard.empty()) campaign.shard = ParseShard(options.shard, options.trials);
   campaign.trials = options.trials;
   campaign.seed = options.seed;
   campaign.threads = options.threads;
-  campaign.model_error.mass = options.mass_error;
-  try {
-    campaign.model_error.com = io::ParseQuantity(options.com_error, io::Quantity::kLength);
-  } catch (const std::invalid_argument& e) {
-    throw io::InputError(OptionField("--com-error"), "'" + options.com_error + "': " + e.what());
-  }
-  std::string why;
-  if (!campaign.model_error.IsValid(&why)) {
-    throw io::InputError(OptionField("--mass-error, --com-error"), why);
-  }
+  campaign.model_error = ParseModelErrorOptions(options.mass_error, options.com_error);
   const std::vector<verify::StrategyRun> runs = ChooseRuns(task, options);
   for (const verify::StrategyRun& run : runs) control::ValidatePlanForTask(run.plan, task);
 
@@ -182,10 +172,12 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
   const verify::CampaignResult result =
       verify::RunCampaign(task, runs, campaign, progress, options.task_path, checkpoint);
   const std::string json = verify::CampaignReportJson(result);
-  if (!options.output_path.empty()) {
-    const std::vector<io::FileContents> files = {{options.output_path, json}};
-    io::WriteFilesAtomically(files);
+  std::vector<io::FileContents> files;
+  if (!options.output_path.empty()) files.push_back({options.output_path, json});
+  if (!options.svg_path.empty()) {
+    files.push_back({options.svg_path, verify::CampaignSvg(result, task)});
   }
+  io::WriteFilesAtomically(files);
   out << (options.json ? json : verify::CampaignReportText(result)) << std::flush;
   // The report is out: the checkpoint has served (a campaign without -o keeps it until its
   // report has been printed).

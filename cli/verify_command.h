@@ -12,6 +12,14 @@
 
 namespace finemotion::cli {
 
+// --zone-map: the measured entry-zone map (cli/verify_zone_map.h) instead of one campaign.
+struct ZoneMapVerifyOptions {
+  bool enabled = false;
+  int grid = 8;                // --grid: cells per axis
+  long trials_per_cell = 100;  // --trials-per-cell: M
+  std::string theta_unc;       // --theta-unc: comma-separated angles; empty: the task's own
+};
+
 struct VerifyOptions {
   std::string task_path;
   std::string plan_path;          // --plan: a plan file; else --strategy
@@ -24,6 +32,7 @@ struct VerifyOptions {
   std::string com_error = "0.5 mm";
   bool json = false;
   std::string output_path;  // -o: the JSON report
+  std::string svg_path;     // --svg: the campaign's figure (verify/campaign_svg.h)
   bool progress = true;     // a progress line on stderr when it is a terminal
   // Checkpoints: the finished trials written atomically to this file (default: the -o
   // path + ".checkpoint") every checkpoint_interval seconds, removed when the campaign
@@ -31,6 +40,7 @@ struct VerifyOptions {
   std::string checkpoint_path;
   double checkpoint_interval = 5;  // s
   bool resume = false;
+  ZoneMapVerifyOptions zone_map;
 };
 
 // Checks every input before any trial runs (io::InputError, exit 2); returns 0 when the
