@@ -114,7 +114,27 @@ ZoneMapCampaignResult RunZoneMapCampaign(const io::Task& task,
         const io::Task cell_task = CellTask(task, cell);
         planner::PlanOptions plan_options;
         plan_options.strategy = kStrategy;
-        const planner::PlanResult plan = planner::PlanTask(cell_task, plan_options);
+        cell.plan_delta = cell.delta;
+        planner::PlanResult plan = planner::PlanTask(cell_task, plan_options);
+        if (plan.status != planner::PlanStatus::kPlanned && !cell.predicted_success) {
+          // The planner refuses a δ beyond the zone, as it should. The map still measures the
+          // cell: the plan for the zone's edge runs in the cell's wider worlds, so the
+          // boundary is tested from outside as well as from inside. (The one-point plan aims
+          // the corner at the middle of the window whatever δ is: the edge's plan is the
+          // widest the strategy has.)
+          const planner::EntryThresholds zone = planner::CalcEntryThresholds(
+              spec.hole_shape, spec.peg_radius, spec.peg_radius + cell.clearance, spec.mu,
+              cell.theta_unc);
+          if (zone.one_point > 0) {
+            io::Task edge_task = cell_task;
+            edge_task.uncertainty.position = kBeyondZonePlanShare * zone.one_point;
+            planner::PlanResult edge = planner::PlanTask(edge_task, plan_options);
+            if (edge.status == planner::PlanStatus::kPlanned) {
+              plan = std::move(edge);
+              cell.plan_delta = edge_task.uncertainty.position;
+            }
+          }
+        }
         cell.planned = plan.status == planner::PlanStatus::kPlanned;
         if (!cell.planned) {
           cell.no_plan_reason = plan.reason;

@@ -28,6 +28,9 @@ namespace finemotion::verify {
 
 // A cell is a measured success when at least this share of its trials succeed.
 inline constexpr double kMeasuredSuccessShare = 0.99;
+// Beyond the one-point zone a cell runs the plan made for this share of δ_max: just inside
+// the zone, where the planner plans.
+inline constexpr double kBeyondZonePlanShare = 0.999;
 
 struct ZoneMapCampaignOptions {
   int grid = 8;               // cells per axis, >= 2
@@ -53,8 +56,13 @@ struct MeasuredCell {
   bool predicted_success = false;  // analytic is direct or one_point
   bool planned = false;            // the one-point planner gave a plan
   std::string no_plan_reason;      // why not, when !planned
-  std::uint64_t seed = 0;          // the cell's campaign seed
-  long trials = 0;                 // M when planned, 0 otherwise
+  // m: the δ the plan was made for. The cell's own inside the one-point zone; beyond it, where
+  // the planner refuses the cell's task, the zone's edge (kBeyondZonePlanShare × δ_max), so
+  // that the cell measures whether the widest one-point plan copes with the cell's wider
+  // worlds: the zone's boundary tested from outside too.
+  double plan_delta = 0;
+  std::uint64_t seed = 0;  // the cell's campaign seed
+  long trials = 0;         // M when planned, 0 otherwise
   long successes = 0;
   std::vector<std::pair<std::string, long>> failures;  // reason → count, in enum order
   bool measured_success = false;  // planned and successes >= SuccessesNeeded(M)

@@ -41,6 +41,7 @@ Json CellJson(const MeasuredCell& c) {
               {"predicted_success", c.predicted_success},
               {"planned", c.planned},
               {"no_plan_reason", c.planned ? Json(nullptr) : Json(c.no_plan_reason)},
+              {"plan_position_uncertainty_m", JsonNumber(c.plan_delta)},
               {"seed", c.seed},
               {"trials", c.trials},
               {"successes", c.successes},

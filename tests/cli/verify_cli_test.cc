@@ -232,7 +232,8 @@ TEST_F(VerifyCli, SvgIsWrittenWithTheReportOrNeither) {
 
 TEST_F(VerifyCli, ZoneMapWritesTheSameReportForAnyThreadCountAndItsFigure) {
   const fs::path one = dir_ / "one.json", svg = dir_ / "measured.svg";
-  // 2 x 2 cells, of which the one-point zone holds the lower two: 2 x 2 trials a run.
+  // 2 x 2 cells, two trials each (the upper two, beyond the one-point zone, run the plan for
+  // the zone's edge).
   const std::string sweep =
       "verify data/tasks/planar_peg_in_hole.yaml --zone-map --grid 2 --trials-per-cell 2";
   const CliResult a =
@@ -245,7 +246,7 @@ TEST_F(VerifyCli, ZoneMapWritesTheSameReportForAnyThreadCountAndItsFigure) {
   nlohmann::json ja = nlohmann::json::parse(ReadFile(one)), jb = nlohmann::json::parse(b.out);
   EXPECT_EQ(ja.at("format"), "finemotion.zone_map_measured/1");
   EXPECT_EQ(ja.at("cells").size(), 4u);
-  EXPECT_EQ(ja.at("timing").at("trials"), 4);
+  EXPECT_EQ(ja.at("timing").at("trials"), 8);
   ja.erase("timing");
   jb.erase("timing");
   EXPECT_EQ(ja, jb);

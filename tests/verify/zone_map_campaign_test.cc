@@ -91,10 +91,16 @@ TEST(ZoneMapCampaign, TinyGridMatchesTheHandTableAndAnyThreadCount) {
                                                                         : "two_point");
     const bool predicted = hand != '2';
     EXPECT_EQ(c.predicted_success, predicted);
-    // The one-point planner plans exactly inside its zone; outside it gives its reason.
-    EXPECT_EQ(c.planned, predicted);
-    EXPECT_EQ(c.trials, predicted ? options.trials_per_cell : 0);
-    EXPECT_EQ(c.no_plan_reason.empty(), predicted);
+    // Inside its zone the one-point planner plans for the cell's delta; beyond it, where it
+    // refuses the cell's task, the cell runs the plan for the zone's edge in its wider worlds.
+    EXPECT_TRUE(c.planned) << c.no_plan_reason;
+    EXPECT_EQ(c.trials, options.trials_per_cell);
+    if (predicted) {
+      EXPECT_EQ(c.plan_delta, c.delta);
+    } else {
+      EXPECT_NEAR(c.plan_delta, kBeyondZonePlanShare * OnePointDeltaMax(R), kLengthTol);
+      EXPECT_LT(c.plan_delta, c.delta);
+    }
     long failed = 0;
     for (const auto& [reason, n] : c.failures) failed += n;
     EXPECT_EQ(c.successes + failed, c.trials);
@@ -105,7 +111,7 @@ TEST(ZoneMapCampaign, TinyGridMatchesTheHandTableAndAnyThreadCount) {
   }
   EXPECT_EQ(one.Cells(), 9);
   EXPECT_EQ(one.Agreeing(), expected_agreeing);
-  EXPECT_EQ(one.TrialsRun(), 5 * options.trials_per_cell);
+  EXPECT_EQ(one.TrialsRun(), 9 * options.trials_per_cell);
 
   // The same bytes for any thread count, timing aside.
   nlohmann::json a = nlohmann::json::parse(ZoneMapCampaignJson(one));
