@@ -1,3 +1,16 @@
+# A compiler cache when one is installed (scripts/setup.sh installs ccache): a rebuild of an
+# unchanged file, in this tree or in a fresh clone (CI sets CCACHE_BASEDIR to the clone so
+# that paths inside it hash alike), costs a lookup instead of a compile — a CGAL or Eigen-heavy
+# translation unit takes 20–40 s. Off with -DFINEMOTION_CCACHE=OFF; a launcher given on the
+# command line is left alone.
+option(FINEMOTION_CCACHE "Compile through ccache when it is installed" ON)
+if(FINEMOTION_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(FINEMOTION_CCACHE_PROGRAM ccache)
+  if(FINEMOTION_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${FINEMOTION_CCACHE_PROGRAM})
+  endif()
+endif()
+
 # Warning and sanitizer flags shared by every finemotion target.
 add_library(finemotion_compile_options INTERFACE)
 target_compile_options(finemotion_compile_options INTERFACE -Wall -Wextra -Wpedantic)
