@@ -27,20 +27,44 @@ using Eigen::Vector2d;
 double Cross(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 Vector2d LeftNormal(const Vector2d& d) { return Vector2d(-d.y(), d.x()); }
 
+// Feature names are string literals: the per-query geometry then costs no heap allocation,
+// and a name becomes a std::string only in a contact that is reported.
+using FeatureName = const char*;
+
+// The slot profile has at most 8 vertices (two far ends, two chamfer edges, two mouth edges,
+// two bottom corners); the plate has 4. A fixed capacity keeps the per-query obstacle off the
+// heap: the simulator asks for contacts several times per time step.
+constexpr std::size_t kMaxObstacleVertices = 8;
+
 struct Obstacle {
-  std::vector<Vector2d> vertices;       // the polyline, material on the right
-  std::vector<std::string> edge_names;  // edge k runs from vertex k to k + 1 (mod n if closed)
-  std::vector<std::string> vertex_names;
+  std::array<Vector2d, kMaxObstacleVertices> vertices;  // the polyline, material on the right
+  // Edge k runs from vertex k to k + 1 (mod n if closed).
+  std::array<FeatureName, kMaxObstacleVertices> edge_names{};
+  std::array<FeatureName, kMaxObstacleVertices> vertex_names{};
+  std::size_t vertex_count = 0;
+  std::size_t edge_count = 0;
   bool closed = false;
 
-  std::size_t EdgeCount() const { return closed ? vertices.size() : vertices.size() - 1; }
+  void AddVertex(const Vector2d& p, FeatureName name) {
+    FM_DEMAND(vertex_count < kMaxObstacleVertices, "obstacle vertex capacity exceeded");
+    vertices[vertex_count] = p;
+    vertex_names[vertex_count] = name;
+    ++vertex_count;
+  }
+  void AddEdge(FeatureName name) {
+    FM_DEMAND(edge_count < kMaxObstacleVertices, "obstacle edge capacity exceeded");
+    edge_names[edge_count++] = name;
+  }
+
+  std::size_t VertexCount() const { return vertex_count; }
+  std::size_t EdgeCount() const { return closed ? vertex_count : vertex_count - 1; }
   const Vector2d& EdgeStart(std::size_t k) const { return vertices[k]; }
-  const Vector2d& EdgeEnd(std::size_t k) const { return vertices[(k + 1) % vertices.size()]; }
+  const Vector2d& EdgeEnd(std::size_t k) const { return vertices[(k + 1) % vertex_count]; }
   // A convex corner of the material (a right turn of the polyline): only these can touch a
   // peg side in a point.
   bool IsConvexVertex(std::size_t k) const {
-    if (!closed && (k == 0 || k + 1 == vertices.size())) return false;
-    const std::size_t n = vertices.size();
+    if (!closed && (k == 0 || k + 1 == vertex_count)) return false;
+    const std::size_t n = vertex_count;
     const Vector2d in = vertices[k] - vertices[(k + n - 1) % n];
     const Vector2d out = vertices[(k + 1) % n] - vertices[k];
     return Cross(in, out) < 0;
@@ -57,33 +81,28 @@ Obstacle MakeSlotObstacle(const geometry::Peg& peg, const geometry::Hole& hole) 
   const double D = hole.depth;
   const double far = R + w + 4.0 * (peg.length + peg.radius + D);
   Obstacle o;
-  o.vertices = {{-far, 0}, {-(R + w), 0}};
-  o.vertex_names = {"hole.top.left_end", w > 0 ? "hole.edge.chamfer.left" : "hole.edge.mouth.left"};
-  o.edge_names = {"hole.top.left"};
+  o.AddVertex({-far, 0}, "hole.top.left_end");
+  o.AddVertex({-(R + w), 0}, w > 0 ? "hole.edge.chamfer.left" : "hole.edge.mouth.left");
+  o.AddEdge("hole.top.left");
   if (w > 0) {
-    o.vertices.push_back({-R, -h});
-    o.vertex_names.push_back("hole.edge.mouth.left");
-    o.edge_names.push_back("hole.chamfer.left");
+    o.AddVertex({-R, -h}, "hole.edge.mouth.left");
+    o.AddEdge("hole.chamfer.left");
   }
-  o.vertices.insert(o.vertices.end(), {{-R, -D}, {R, -D}});
-  o.vertex_names.insert(o.vertex_names.end(),
-                        {"hole.corner.bottom_left", "hole.corner.bottom_right"});
-  o.edge_names.insert(o.edge_names.end(), {"hole.wall.left", "hole.bottom"});
+  o.AddVertex({-R, -D}, "hole.corner.bottom_left");
+  o.AddVertex({R, -D}, "hole.corner.bottom_right");
+  o.AddEdge("hole.wall.left");
+  o.AddEdge("hole.bottom");
   if (w > 0) {
-    o.vertices.push_back({R, -h});
-    o.vertex_names.push_back("hole.edge.mouth.right");
-    o.edge_names.push_back("hole.wall.right");
-    o.vertices.push_back({R + w, 0});
-    o.vertex_names.push_back("hole.edge.chamfer.right");
-    o.edge_names.push_back("hole.chamfer.right");
+    o.AddVertex({R, -h}, "hole.edge.mouth.right");
+    o.AddEdge("hole.wall.right");
+    o.AddVertex({R + w, 0}, "hole.edge.chamfer.right");
+    o.AddEdge("hole.chamfer.right");
   } else {
-    o.vertices.push_back({R, 0});
-    o.vertex_names.push_back("hole.edge.mouth.right");
-    o.edge_names.push_back("hole.wall.right");
+    o.AddVertex({R, 0}, "hole.edge.mouth.right");
+    o.AddEdge("hole.wall.right");
   }
-  o.vertices.push_back({far, 0});
-  o.vertex_names.push_back("hole.top.right_end");
-  o.edge_names.push_back("hole.top.right");
+  o.AddVertex({far, 0}, "hole.top.right_end");
+  o.AddEdge("hole.top.right");
   return o;
 }
 
@@ -94,17 +113,26 @@ Obstacle MakePlateObstacle(const geometry::Plate& plate) {
   const double D = plate.depth;
   Obstacle o;
   o.closed = true;
-  o.vertices = {{-R, -D}, {-R, 0}, {R, 0}, {R, -D}};
-  o.vertex_names = {"base.corner.bottom_left", "base.edge.left", "base.edge.right",
-                    "base.corner.bottom_right"};
-  o.edge_names = {"base.side.left", "base.top", "base.side.right", "base.bottom"};
+  o.AddVertex({-R, -D}, "base.corner.bottom_left");
+  o.AddVertex({-R, 0}, "base.edge.left");
+  o.AddVertex({R, 0}, "base.edge.right");
+  o.AddVertex({R, -D}, "base.corner.bottom_right");
+  o.AddEdge("base.side.left");
+  o.AddEdge("base.top");
+  o.AddEdge("base.side.right");
+  o.AddEdge("base.bottom");
   return o;
 }
 
+// Corner k of the peg polygon, counter-clockwise; side k runs from corner k to k + 1.
+constexpr std::array<FeatureName, 4> kPegCornerNames = {
+    "peg.corner.bottom_left", "peg.corner.bottom_right", "peg.corner.top_right",
+    "peg.corner.top_left"};
+constexpr std::array<FeatureName, 4> kPegSideNames = {"peg.face.bottom", "peg.side.right",
+                                                      "peg.face.top", "peg.side.left"};
+
 struct PegPolygon {
   std::array<Vector2d, 4> corners;  // in H, counter-clockwise
-  std::array<std::string, 4> corner_names;
-  std::array<std::string, 4> side_names;  // side k runs from corner k to k + 1
 };
 
 PegPolygon PlacePeg(const geometry::Peg& peg, const Eigen::Isometry3d& X_HP) {
@@ -116,23 +144,24 @@ PegPolygon PlacePeg(const geometry::Peg& peg, const Eigen::Isometry3d& X_HP) {
   const Eigen::Matrix2d R_HP = X_HP.linear().topLeftCorner<2, 2>();
   const Vector2d p_HP = X_HP.translation().head<2>();
   for (int k = 0; k < 4; ++k) p.corners[k] = p_HP + R_HP * in_P[k];
-  p.corner_names = {"peg.corner.bottom_left", "peg.corner.bottom_right", "peg.corner.top_right",
-                    "peg.corner.top_left"};
-  p.side_names = {"peg.face.bottom", "peg.side.right", "peg.face.top", "peg.side.left"};
   return p;
 }
 
 // Even-odd test of a point against the obstacle's material. An open polyline is closed far
 // below (its ends lie on y = 0), which is where the block's material continues.
 bool InsideMaterial(const Obstacle& o, const Vector2d& q) {
-  std::vector<Vector2d> ring = o.vertices;
+  // The ring: the obstacle's vertices, then (open polyline) the two closing points below.
+  std::array<Vector2d, kMaxObstacleVertices + 2> ring;
+  std::size_t ring_size = o.VertexCount();
+  std::copy_n(o.vertices.begin(), ring_size, ring.begin());
   if (!o.closed) {
-    const double below = -1e3 * (std::abs(ring.front().x()) + 1.0);
-    ring.push_back({ring.back().x(), below});
-    ring.push_back({ring.front().x(), below});
+    const double below = -1e3 * (std::abs(ring[0].x()) + 1.0);
+    ring[ring_size] = {ring[ring_size - 1].x(), below};
+    ring[ring_size + 1] = {ring[0].x(), below};
+    ring_size += 2;
   }
   bool inside = false;
-  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+  for (std::size_t i = 0, j = ring_size - 1; i < ring_size; j = i++) {
     const Vector2d& a = ring[i];
     const Vector2d& b = ring[j];
     if ((a.y() > q.y()) != (b.y() > q.y())) {
@@ -143,21 +172,46 @@ bool InsideMaterial(const Obstacle& o, const Vector2d& q) {
   return inside;
 }
 
+// A vertex-against-edge pair under consideration, before it is known to be a contact: plain
+// data, so that rejected pairs never build the ContactPoint's feature strings.
 struct Candidate {
-  ContactPoint contact;
-  bool penetrating = false;
+  Vector2d point = Vector2d::Zero();
+  Vector2d normal = Vector2d::Zero();
+  double gap = 0;
+  FeatureName peg_feature = nullptr;
+  FeatureName hole_feature = nullptr;
+  bool normal_on_peg = false;
+};
+
+// One vertex meets at most every obstacle edge (peg corner) or every peg side (obstacle
+// corner).
+constexpr std::size_t kMaxCandidates = kMaxObstacleVertices;
+struct CandidateList {
+  std::array<Candidate, kMaxCandidates> items;
+  std::size_t size = 0;
+
+  void push_back(const Candidate& c) {
+    FM_DEMAND(size < kMaxCandidates, "contact candidate capacity exceeded");
+    items[size++] = c;
+  }
+  const Candidate* begin() const { return items.data(); }
+  const Candidate* end() const { return items.data() + size; }
 };
 
 ContactPoint MakeContact(const Vector2d& point, const Vector2d& normal, double gap,
-                         std::string peg_feature, std::string hole_feature, bool normal_on_peg) {
+                         FeatureName peg_feature, FeatureName hole_feature, bool normal_on_peg) {
   ContactPoint c;
   c.p_HC = Eigen::Vector3d(point.x(), point.y(), 0.0);
   c.nhat_H = Eigen::Vector3d(normal.x(), normal.y(), 0.0);
   c.gap = gap;
-  c.peg_feature = std::move(peg_feature);
-  c.hole_feature = std::move(hole_feature);
+  c.peg_feature = peg_feature;
+  c.hole_feature = hole_feature;
   c.normal_on_peg = normal_on_peg;
   return c;
+}
+
+ContactPoint MakeContact(const Candidate& c) {
+  return MakeContact(c.point, c.normal, c.gap, c.peg_feature, c.hole_feature, c.normal_on_peg);
 }
 
 // A vertex this close to a surface is on it: rounding of centimetre coordinates is ~1e-17 m,
@@ -168,21 +222,21 @@ constexpr double kOnSurface = 1e-14;
 // [-kOnSurface, margin) when the vertex is outside the other body or on its surface; when it
 // is strictly inside (every pair penetrates), only the pairs of least penetration — the
 // others are the far side of that body.
-void KeepContacts(std::vector<Candidate>& pairs, bool inside, std::vector<ContactPoint>& out) {
-  const bool on_surface = std::any_of(
-      pairs.begin(), pairs.end(), [](const Candidate& c) { return c.contact.gap >= -kOnSurface; });
+void KeepContacts(const CandidateList& pairs, bool inside, std::vector<ContactPoint>& out) {
+  const bool on_surface = std::any_of(pairs.begin(), pairs.end(),
+                                      [](const Candidate& c) { return c.gap >= -kOnSurface; });
   if (!inside || on_surface) {
-    for (Candidate& c : pairs) {
-      if (c.contact.gap >= -kOnSurface) out.push_back(std::move(c.contact));
+    for (const Candidate& c : pairs) {
+      if (c.gap >= -kOnSurface) out.push_back(MakeContact(c));
     }
     return;
   }
   double least = std::numeric_limits<double>::infinity();
   for (const Candidate& c : pairs) {
-    if (c.contact.gap < 0) least = std::min(least, -c.contact.gap);
+    if (c.gap < 0) least = std::min(least, -c.gap);
   }
-  for (Candidate& c : pairs) {
-    if (c.contact.gap < 0 && -c.contact.gap <= least + 1e-12) out.push_back(std::move(c.contact));
+  for (const Candidate& c : pairs) {
+    if (c.gap < 0 && -c.gap <= least + 1e-12) out.push_back(MakeContact(c));
   }
 }
 
@@ -197,7 +251,7 @@ std::vector<ContactPoint> FindContactsAgainst(const geometry::Peg& peg, const Ob
   for (int k = 0; k < 4; ++k) {
     const Vector2d& c = peg_polygon.corners[k];
     const bool inside = InsideMaterial(o, c);
-    std::vector<Candidate> pairs;
+    CandidateList pairs;
     for (std::size_t e = 0; e < o.EdgeCount(); ++e) {
       const Vector2d a = o.EdgeStart(e);
       const Vector2d d = o.EdgeEnd(e) - a;
@@ -207,19 +261,17 @@ std::vector<ContactPoint> FindContactsAgainst(const geometry::Peg& peg, const Ob
       const Vector2d n = LeftNormal(d).normalized();
       const double gap = n.dot(c - a);
       if (gap >= margin) continue;
-      pairs.push_back(
-          {MakeContact(a + t * d, n, gap, peg_polygon.corner_names[k], o.edge_names[e], false),
-           gap < 0});
+      pairs.push_back({a + t * d, n, gap, kPegCornerNames[k], o.edge_names[e], false});
     }
     KeepContacts(pairs, inside, contacts);
   }
 
   // 2. Obstacle convex corners against peg sides: the peg's normal, reversed (the force on
   // the peg points into it).
-  for (std::size_t v = 0; v < o.vertices.size(); ++v) {
+  for (std::size_t v = 0; v < o.VertexCount(); ++v) {
     if (!o.IsConvexVertex(v)) continue;
     const Vector2d& q = o.vertices[v];
-    std::vector<Candidate> pairs;
+    CandidateList pairs;
     bool inside = true;
     for (int s = 0; s < 4; ++s) {
       const Vector2d a = peg_polygon.corners[s];
@@ -229,16 +281,14 @@ std::vector<ContactPoint> FindContactsAgainst(const geometry::Peg& peg, const Ob
       if (gap >= 0) inside = false;
       const double t = (q - a).dot(d) / d.squaredNorm();
       if (t < 0 || t > 1 || gap >= margin) continue;
-      pairs.push_back(
-          {MakeContact(q, -outward, gap, peg_polygon.side_names[s], o.vertex_names[v], true),
-           gap < 0});
+      pairs.push_back({q, -outward, gap, kPegSideNames[s], o.vertex_names[v], true});
     }
     KeepContacts(pairs, inside, contacts);
   }
 
   // 3. Corner against corner, where neither lies in the other's edge slabs: the normal runs
   // from the obstacle corner to the peg corner.
-  for (std::size_t v = 0; v < o.vertices.size(); ++v) {
+  for (std::size_t v = 0; v < o.VertexCount(); ++v) {
     if (!o.IsConvexVertex(v)) continue;
     for (int k = 0; k < 4; ++k) {
       const Vector2d delta = peg_polygon.corners[k] - o.vertices[v];
@@ -246,13 +296,12 @@ std::vector<ContactPoint> FindContactsAgainst(const geometry::Peg& peg, const Ob
       if (distance >= margin || distance == 0.0) continue;
       const bool covered =
           std::any_of(contacts.begin(), contacts.end(), [&](const ContactPoint& c) {
-            return (c.peg_feature == peg_polygon.corner_names[k] ||
-                    c.hole_feature == o.vertex_names[v]) &&
+            return (c.peg_feature == kPegCornerNames[k] || c.hole_feature == o.vertex_names[v]) &&
                    (c.p_HC.head<2>() - o.vertices[v]).norm() <= margin;
           });
       if (!covered) {
         contacts.push_back(MakeContact(o.vertices[v], delta / distance, distance,
-                                       peg_polygon.corner_names[k], o.vertex_names[v], false));
+                                       kPegCornerNames[k], o.vertex_names[v], false));
       }
     }
   }
