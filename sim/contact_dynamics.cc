@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 namespace finemotion::sim {
 namespace {
@@ -13,6 +14,50 @@ namespace {
 // retry in SolveContactStep): from 1e-12 (invisible next to the 1e-9 residual tolerance) up
 // to 1e-8 (still a sub-nanometre effect per step on the simulator's problems).
 constexpr double kRegularisation[] = {1e-12, 1e-10, 1e-8};
+
+// The friction-edge count FrictionEdges gives (planar: +-t).
+int FrictionEdgeCount(const ContactDynamicsOptions& options) {
+  return options.planar ? 2 : std::max(options.friction_edges, 3);
+}
+
+// Writes FrictionEdges(nhat_H, options) into `edges` (3 x FrictionEdgeCount(options)).
+template <typename Out>
+void WriteFrictionEdges(const Eigen::Vector3d& nhat_H, const ContactDynamicsOptions& options,
+                        Out&& edges) {
+  if (options.planar) {
+    const Eigen::Vector3d t(-nhat_H.y(), nhat_H.x(), 0);
+    edges.col(0) = t.normalized();
+    edges.col(1) = -edges.col(0);
+    return;
+  }
+  int axis = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (std::abs(nhat_H(i)) < std::abs(nhat_H(axis))) axis = i;
+  }
+  const Eigen::Vector3d e = Eigen::Vector3d::Unit(axis);
+  const Eigen::Vector3d t1 = (e - e.dot(nhat_H) * nhat_H).normalized();
+  const Eigen::Vector3d t2 = nhat_H.cross(t1);
+  const int k = FrictionEdgeCount(options);
+  for (int j = 0; j < k; ++j) {
+    const double angle = 2 * std::numbers::pi * j / k;
+    edges.col(j) = std::cos(angle) * t1 + std::sin(angle) * t2;
+  }
+}
+
+// Scratch storage of SolveContactStep, one per thread and reused across calls (one call per
+// simulator time step): an Eigen object keeps its allocation while its size stays the same,
+// which it does over the many steps of one contact configuration.
+struct ContactStepWorkspace {
+  Eigen::Matrix3Xd edges;  // every contact's friction edges, side by side
+  std::vector<int> edge_count, edge_offset, gamma_index;
+  Eigen::MatrixXd G, MinvG, A, L;
+  Eigen::VectorXd q;
+};
+
+ContactStepWorkspace& ThreadWorkspace() {
+  thread_local ContactStepWorkspace workspace;
+  return workspace;
+}
 
 }  // namespace
 
@@ -28,26 +73,8 @@ std::string_view ToString(ContactSolveStatus status) {
 
 Eigen::Matrix3Xd FrictionEdges(const Eigen::Vector3d& nhat_H,
                                const ContactDynamicsOptions& options) {
-  if (options.planar) {
-    const Eigen::Vector3d t(-nhat_H.y(), nhat_H.x(), 0);
-    Eigen::Matrix3Xd edges(3, 2);
-    edges.col(0) = t.normalized();
-    edges.col(1) = -edges.col(0);
-    return edges;
-  }
-  int axis = 0;
-  for (int i = 1; i < 3; ++i) {
-    if (std::abs(nhat_H(i)) < std::abs(nhat_H(axis))) axis = i;
-  }
-  const Eigen::Vector3d e = Eigen::Vector3d::Unit(axis);
-  const Eigen::Vector3d t1 = (e - e.dot(nhat_H) * nhat_H).normalized();
-  const Eigen::Vector3d t2 = nhat_H.cross(t1);
-  const int k = std::max(options.friction_edges, 3);
-  Eigen::Matrix3Xd edges(3, k);
-  for (int j = 0; j < k; ++j) {
-    const double angle = 2 * std::numbers::pi * j / k;
-    edges.col(j) = std::cos(angle) * t1 + std::sin(angle) * t2;
-  }
+  Eigen::Matrix3Xd edges(3, FrictionEdgeCount(options));
+  WriteFrictionEdges(nhat_H, options, edges);
   return edges;
 }
 
@@ -76,42 +103,61 @@ ContactStepResult SolveContactStep(const Eigen::LLT<Eigen::MatrixXd>& M_llt,
   if (m == 0) return result;
 
   // Columns of G = [N D]: the generalized directions of each normal and friction edge.
-  std::vector<Eigen::Matrix3Xd> edges(m);
-  std::vector<int> edge_offset(m), gamma_index(m, -1);
+  ContactStepWorkspace& ws = ThreadWorkspace();
+  std::vector<int>& edge_count = ws.edge_count;
+  std::vector<int>& edge_offset = ws.edge_offset;
+  std::vector<int>& gamma_index = ws.gamma_index;
+  edge_count.assign(m, 0);
+  edge_offset.assign(m, 0);
+  gamma_index.assign(m, -1);
   int num_edges = 0, num_friction = 0;
   for (int i = 0; i < m; ++i) {
     if (contacts[i].mu > 0) {
-      edges[i] = FrictionEdges(contacts[i].nhat_H, options);
+      edge_count[i] = FrictionEdgeCount(options);
       gamma_index[i] = num_friction++;
     }
     edge_offset[i] = num_edges;
-    num_edges += static_cast<int>(edges[i].cols());
+    num_edges += edge_count[i];
   }
-  Eigen::MatrixXd G(nv, m + num_edges);
+  Eigen::Matrix3Xd& edges = ws.edges;
+  edges.resize(3, num_edges);
   for (int i = 0; i < m; ++i) {
-    G.col(i) = contacts[i].J_point.transpose() * contacts[i].nhat_H;
-    for (int j = 0; j < edges[i].cols(); ++j) {
-      G.col(m + edge_offset[i] + j) = contacts[i].J_point.transpose() * edges[i].col(j);
+    if (edge_count[i] > 0) {
+      WriteFrictionEdges(contacts[i].nhat_H, options,
+                         edges.middleCols(edge_offset[i], edge_count[i]));
     }
   }
-  const Eigen::MatrixXd MinvG = M_llt.solve(G);
-  const Eigen::MatrixXd A = G.transpose() * MinvG;  // the Delassus matrix, symmetric PSD
+  const auto edge = [&](int i, int j) { return edges.col(edge_offset[i] + j); };
+  Eigen::MatrixXd& G = ws.G;
+  G.resize(nv, m + num_edges);
+  for (int i = 0; i < m; ++i) {
+    G.col(i) = contacts[i].J_point.transpose() * contacts[i].nhat_H;
+    for (int j = 0; j < edge_count[i]; ++j) {
+      G.col(m + edge_offset[i] + j) = contacts[i].J_point.transpose() * edge(i, j);
+    }
+  }
+  Eigen::MatrixXd& MinvG = ws.MinvG;
+  MinvG = M_llt.solve(G);
+  Eigen::MatrixXd& A = ws.A;  // the Delassus matrix, symmetric PSD
+  A.noalias() = G.transpose() * MinvG;
 
   // The cone rows and gamma columns are scaled by a mass c (gamma' = c gamma, cone row / c) so
   // that every unknown is an impulse and every w a velocity: the LCP's residual and tie rules
   // then compare like with like. A positive diagonal scaling keeps M copositive-plus.
   const double c = 1.0 / std::max(A.diagonal().maxCoeff(), std::numeric_limits<double>::min());
   const int n = m + num_edges + num_friction;
-  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd& L = ws.L;
+  L.setZero(n, n);
   L.topLeftCorner(m + num_edges, m + num_edges) = A;
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd& q = ws.q;
+  q.setZero(n);
   q.head(m + num_edges) = G.transpose() * v_free;
   for (int i = 0; i < m; ++i) {
     q(i) += contacts[i].phi / h;
     if (gamma_index[i] < 0) continue;
     const int g = m + num_edges + gamma_index[i];
     L(g, i) = contacts[i].mu / c;
-    for (int j = 0; j < edges[i].cols(); ++j) {
+    for (int j = 0; j < edge_count[i]; ++j) {
       const int e = m + edge_offset[i] + j;
       L(e, g) = 1.0 / c;
       L(g, e) = -1.0 / c;
@@ -172,8 +218,8 @@ ContactStepResult SolveContactStep(const Eigen::LLT<Eigen::MatrixXd>& M_llt,
   for (int i = 0; i < m; ++i) {
     ContactImpulse& out = result.impulses[i];
     out.normal = impulses(i);
-    for (int j = 0; j < edges[i].cols(); ++j) {
-      out.tangential_H += impulses(m + edge_offset[i] + j) * edges[i].col(j);
+    for (int j = 0; j < edge_count[i]; ++j) {
+      out.tangential_H += impulses(m + edge_offset[i] + j) * edge(i, j);
     }
     out.impulse_H = out.normal * contacts[i].nhat_H + out.tangential_H;
     if (gamma_index[i] >= 0) out.slip_multiplier = lcp.z(m + num_edges + gamma_index[i]) / c;

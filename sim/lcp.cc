@@ -29,7 +29,8 @@ constexpr double kTiny = std::numeric_limits<double>::min();
 constexpr double kRowScaleFloor = 1e-6;
 
 // Eliminates column `col` from every row but `row`, making it the unit vector e_row.
-void Pivot(Tableau& T, int row, int col) {
+template <typename TableauT>
+void Pivot(TableauT& T, int row, int col) {
   T.row(row) /= T(row, col);
   for (int i = 0; i < T.rows(); ++i) {
     if (i == row) continue;
@@ -41,9 +42,12 @@ void Pivot(Tableau& T, int row, int col) {
 }
 
 // Among `rows` (non-empty), the one whose vector (T(i, rhs), T(i, 0..n-1)) / a_i is
-// lexicographically smallest; remaining exact ties go to the smallest row index. The first
-// component has been filtered by the caller; here the inverse basis decides.
-int LexicographicMin(const Tableau& T, const Eigen::VectorXd& a, std::vector<int> rows, int n) {
+// lexicographically smallest, a_i = T(i, a_col) (a_col < 0: a_i = 1); remaining exact ties go
+// to the smallest row index. The first component has been filtered by the caller; here the
+// inverse basis decides. `rows` is filtered in place (it is the caller's scratch).
+template <typename TableauT>
+int LexicographicMin(const TableauT& T, int a_col, std::vector<int>& rows, int n) {
+  const auto a = [&](int i) { return a_col < 0 ? 1.0 : T(i, a_col); };
   for (int k = 0; k < n && rows.size() > 1; ++k) {
     double best = std::numeric_limits<double>::infinity();
     double scale = 0;
@@ -52,13 +56,31 @@ int LexicographicMin(const Tableau& T, const Eigen::VectorXd& a, std::vector<int
       best = std::min(best, value);
       scale = std::max(scale, std::abs(value));
     }
-    std::vector<int> kept;
+    std::size_t kept = 0;
     for (int i : rows) {
-      if (T(i, k) / a(i) <= best + kTieRelTol * scale) kept.push_back(i);
+      if (T(i, k) / a(i) <= best + kTieRelTol * scale) rows[kept++] = i;
     }
-    rows = std::move(kept);
+    rows.resize(kept);
   }
   return *std::min_element(rows.begin(), rows.end());
+}
+
+// Scratch storage of SolveLcp, one per thread and reused across calls: the simulator poses an
+// LCP every time step, and allocating the tableau and index lists each time was a fifth of a
+// trial's run time. Buffers only grow; the tableau is a view on `tableau`.
+struct LcpWorkspace {
+  std::vector<double> tableau;
+  std::vector<int> basis;
+  std::vector<int> ties;
+  std::vector<int> active;
+  Eigen::MatrixXd M_aa;
+  Eigen::VectorXd q_a;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu;
+};
+
+LcpWorkspace& ThreadWorkspace() {
+  thread_local LcpWorkspace workspace;
+  return workspace;
 }
 
 }  // namespace
@@ -112,12 +134,16 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
   // first n columns are the inverse basis the lexicographic rule reads.
   const int z0 = 2 * n;
   const int rhs = 2 * n + 1;
-  Tableau T = Tableau::Zero(n, 2 * n + 2);
+  LcpWorkspace& ws = ThreadWorkspace();
+  ws.tableau.resize(static_cast<std::size_t>(n) * (2 * n + 2));
+  Eigen::Map<Tableau> T(ws.tableau.data(), n, 2 * n + 2);
+  T.setZero();
   T.leftCols(n).setIdentity();
   T.middleCols(n, n) = -M;
   T.col(z0).setConstant(-1);
   T.col(rhs) = q;
-  std::vector<int> basis(n);
+  std::vector<int>& basis = ws.basis;
+  basis.resize(n);
   for (int i = 0; i < n; ++i) basis[i] = i;
 
   // Initial pivot: z0 rises until the most negative q_i reaches zero (lexicographically the
@@ -126,11 +152,12 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
   {
     const double qmin = q.minCoeff();
     const double scale = q.cwiseAbs().maxCoeff();
-    std::vector<int> ties;
+    std::vector<int>& ties = ws.ties;
+    ties.clear();
     for (int i = 0; i < n; ++i) {
       if (q(i) <= qmin + kTieRelTol * scale) ties.push_back(i);
     }
-    row = LexicographicMin(T, Eigen::VectorXd::Ones(n), ties, n);
+    row = LexicographicMin(T, -1, ties, n);
   }
   const int max_pivots = options.max_pivots_base + options.max_pivots_per_unknown * n;
   int entering = z0;
@@ -151,7 +178,7 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
     entering = leaving < n ? leaving + n : leaving - n;  // the complement of what left
 
     // Ratio test on the entering column.
-    const Eigen::VectorXd a = T.col(entering);
+    const auto a = T.col(entering);  // a view: read before the next pivot changes T
     const double col_max = a.cwiseAbs().maxCoeff();
     const double pivot_tol = kPivotRelTol * col_max;
     double ratio_min = std::numeric_limits<double>::infinity();
@@ -167,7 +194,8 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
       result.status = LcpStatus::kRayTermination;
       break;
     }
-    std::vector<int> ties;
+    std::vector<int>& ties = ws.ties;
+    ties.clear();
     int z0_row = -1;
     for (int i = 0; i < n; ++i) {
       if (a(i) > pivot_tol && T(i, rhs) / a(i) <= ratio_min + kTieRelTol * ratio_scale) {
@@ -175,7 +203,7 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
         if (basis[i] == z0) z0_row = i;
       }
     }
-    row = z0_row >= 0 ? z0_row : LexicographicMin(T, a, ties, n);
+    row = z0_row >= 0 ? z0_row : LexicographicMin(T, entering, ties, n);
   }
   if (!terminated) {
     result.z.setZero();
@@ -186,7 +214,8 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
 
   // Read z off the final basis, then re-solve the basic block from the original data:
   // M_aa z_a = -q_a (so that w_a = 0 exactly up to one solve's rounding).
-  std::vector<int> active;
+  std::vector<int>& active = ws.active;
+  active.clear();
   for (int i = 0; i < n; ++i) {
     if (basis[i] >= n && basis[i] < 2 * n) {
       result.z(basis[i] - n) = std::max(T(i, rhs), 0.0);
@@ -196,13 +225,16 @@ LcpResult SolveLcp(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Lcp
   double residual = LcpResidual(M, q, result.z);
   if (!active.empty()) {
     const int k = static_cast<int>(active.size());
-    Eigen::MatrixXd M_aa(k, k);
-    Eigen::VectorXd q_a(k);
+    Eigen::MatrixXd& M_aa = ws.M_aa;
+    Eigen::VectorXd& q_a = ws.q_a;
+    M_aa.resize(k, k);
+    q_a.resize(k);
     for (int i = 0; i < k; ++i) {
       q_a(i) = q(active[i]);
       for (int j = 0; j < k; ++j) M_aa(i, j) = M(active[i], active[j]);
     }
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(M_aa);
+    Eigen::FullPivLU<Eigen::MatrixXd>& lu = ws.lu;
+    lu.compute(M_aa);
     if (lu.isInvertible()) {
       const Eigen::VectorXd z_a = lu.solve(-q_a);
       // A degenerate basic variable can come out as -1e-17: z >= 0 is kept exactly, at the
