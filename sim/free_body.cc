@@ -311,11 +311,20 @@ FreeBodyStepResult FreeBody::Step(const FreeBodyState& state, const AppliedWrenc
   result.pivots = solved.pivots;
   result.residual = solved.residual;
 
+  // ClassifyContacts reads only the points and normals: the active contacts are passed without
+  // their feature names, which saves copying two strings per contact every step.
   std::vector<contact::ContactPoint> active;
   result.contacts.reserve(found.size());
   for (size_t i = 0; i < found.size(); ++i) {
-    result.contacts.push_back(AppliedContact{found[i], jacobians[i].p_H, solved.impulses[i]});
-    if (solved.impulses[i].normal > 0) active.push_back(found[i]);
+    if (solved.impulses[i].normal > 0) {
+      contact::ContactPoint& a = active.emplace_back();
+      a.p_HC = found[i].p_HC;
+      a.nhat_H = found[i].nhat_H;
+      a.gap = found[i].gap;
+      a.normal_on_peg = found[i].normal_on_peg;
+    }
+    result.contacts.push_back(
+        AppliedContact{std::move(found[i]), jacobians[i].p_H, solved.impulses[i]});
   }
   result.active_state = contact::ClassifyContacts(active, body_.dimension);
   return result;

@@ -98,10 +98,15 @@ std::string_view ToString(LcpStatus status) {
 
 double LcpResidual(const Eigen::MatrixXd& M, const Eigen::VectorXd& q, const Eigen::VectorXd& z) {
   if (z.size() == 0) return 0;
-  const Eigen::VectorXd w = M * z + q;
+  // Per-thread scratch, reused across calls (the LCP solve evaluates this up to twice per
+  // time step); noalias() evaluates exactly as constructing a new vector would.
+  thread_local Eigen::VectorXd w, row_scale;
+  w.resize(z.size());
+  w.noalias() = M * z + q;
   // Each w_i is judged against the terms it sums (|q_i| + sum_j |M_ij z_j|), so that a large
   // unknown in one block (a slip multiplier, say) cannot hide an error in an unrelated row.
-  const Eigen::VectorXd row_scale = q.cwiseAbs() + M.cwiseAbs() * z.cwiseAbs();
+  row_scale.resize(z.size());
+  row_scale.noalias() = q.cwiseAbs() + M.cwiseAbs() * z.cwiseAbs();
   const double sz = std::max(z.cwiseAbs().maxCoeff(), kTiny);
   // A row whose terms all vanish (a cone row of an unloaded contact) has only rounding left:
   // its scale is floored at a tiny fraction of the largest row's.
