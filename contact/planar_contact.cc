@@ -246,6 +246,10 @@ std::vector<ContactPoint> FindContactsAgainst(const geometry::Peg& peg, const Ob
   FM_DEMAND(std::isfinite(margin) && margin >= 0, "margin must be >= 0 and finite");
   const PegPolygon peg_polygon = PlacePeg(peg, X_HP);
   std::vector<ContactPoint> contacts;
+  // One allocation up front instead of the vector's doubling as contacts are found: a peg in
+  // a slot rarely touches at more than a handful of points.
+  constexpr std::size_t kTypicalContacts = 8;
+  contacts.reserve(kTypicalContacts);
 
   // 1. Peg corners against obstacle edges: the obstacle's normal.
   for (int k = 0; k < 4; ++k) {

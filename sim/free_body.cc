@@ -228,6 +228,7 @@ FreeBodyStepResult FreeBody::Step(const FreeBodyState& state, const AppliedWrenc
   std::vector<ContactJacobian> jacobians;
   std::vector<Eigen::Vector3d> witness_P;  // body-fixed witness points, to recognise repeats
   jacobians.reserve(found.size());
+  witness_P.reserve(found.size());
   for (contact::ContactPoint& c : found) {
     const Eigen::Vector3d w = c.p_HC + c.gap * c.nhat_H;
     jacobians.push_back(make_jacobian(c, w));
