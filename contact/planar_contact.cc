@@ -44,6 +44,19 @@ struct Obstacle {
   std::size_t vertex_count = 0;
   std::size_t edge_count = 0;
   bool closed = false;
+  // Per edge, set by Finish(): the direction EdgeEnd - EdgeStart, its squared length and the
+  // unit free-space normal, computed once instead of once per peg corner.
+  std::array<Vector2d, kMaxObstacleVertices> edge_dirs;
+  std::array<double, kMaxObstacleVertices> edge_length2s{};
+  std::array<Vector2d, kMaxObstacleVertices> edge_normals;
+
+  void Finish() {
+    for (std::size_t e = 0; e < EdgeCount(); ++e) {
+      edge_dirs[e] = EdgeEnd(e) - EdgeStart(e);
+      edge_length2s[e] = edge_dirs[e].squaredNorm();
+      edge_normals[e] = LeftNormal(edge_dirs[e]).normalized();
+    }
+  }
 
   void AddVertex(const Vector2d& p, FeatureName name) {
     FM_DEMAND(vertex_count < kMaxObstacleVertices, "obstacle vertex capacity exceeded");
@@ -103,6 +116,7 @@ Obstacle MakeSlotObstacle(const geometry::Peg& peg, const geometry::Hole& hole) 
   }
   o.AddVertex({far, 0}, "hole.top.right_end");
   o.AddEdge("hole.top.right");
+  o.Finish();
   return o;
 }
 
@@ -121,6 +135,7 @@ Obstacle MakePlateObstacle(const geometry::Plate& plate) {
   o.AddEdge("base.top");
   o.AddEdge("base.side.right");
   o.AddEdge("base.bottom");
+  o.Finish();
   return o;
 }
 
@@ -258,11 +273,10 @@ std::vector<ContactPoint> FindContactsAgainst(const geometry::Peg& peg, const Ob
     CandidateList pairs;
     for (std::size_t e = 0; e < o.EdgeCount(); ++e) {
       const Vector2d a = o.EdgeStart(e);
-      const Vector2d d = o.EdgeEnd(e) - a;
-      const double length2 = d.squaredNorm();
-      const double t = (c - a).dot(d) / length2;
+      const Vector2d& d = o.edge_dirs[e];
+      const double t = (c - a).dot(d) / o.edge_length2s[e];
       if (t < 0 || t > 1) continue;
-      const Vector2d n = LeftNormal(d).normalized();
+      const Vector2d& n = o.edge_normals[e];
       const double gap = n.dot(c - a);
       if (gap >= margin) continue;
       pairs.push_back({a + t * d, n, gap, kPegCornerNames[k], o.edge_names[e], false});
