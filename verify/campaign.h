@@ -23,6 +23,11 @@ struct Shard {
   int count = 1;
   long Begin(long trials) const { return static_cast<long>((index - 1) * trials / count); }
   long End(long trials) const { return static_cast<long>(index * trials / count); }
+  // The `part`-th (0-based) of `parts` pieces of this shard: shard (K−1)·P + part + 1 of N·P.
+  // The pieces partition the shard's trials in order, since ⌊((K−1)P + r)T/(NP)⌋ is
+  // ⌊(K−1)T/N⌋ at r = 0 and ⌊KT/N⌋ at r = P. How `mpirun -n P finemotion verify --shard
+  // K/N` gives each rank its trials (docs/scaling.md); a piece holds a trial when N·P <= T.
+  Shard Piece(int part, int parts) const { return {(index - 1) * parts + part + 1, count * parts}; }
 };
 
 struct CampaignOptions {

@@ -133,8 +133,11 @@ CampaignResult ReadCampaignReport(const std::string& text, const std::string& pa
 }
 
 CampaignResult MergeCampaigns(const std::vector<CampaignResult>& parts,
-                              const std::vector<std::string>& paths) {
+                              const std::vector<std::string>& paths, const Shard& into) {
   if (parts.empty()) throw std::invalid_argument("MergeCampaigns: nothing to merge");
+  if (into.count < 1 || into.index < 1 || into.index > into.count) {
+    throw std::invalid_argument("MergeCampaigns: the shard to merge into must be K/N, 1 <= K <= N");
+  }
   const CampaignResult& a = parts[0];
   std::vector<std::size_t> order(parts.size());
   std::iota(order.begin(), order.end(), 0);
@@ -166,17 +169,17 @@ CampaignResult MergeCampaigns(const std::vector<CampaignResult>& parts,
   });
   CampaignResult merged;
   merged.options = a.options;
-  merged.options.shard = {};
+  merged.options.shard = into;
   merged.task_source = a.task_source;
   merged.dimension = a.dimension;
-  merged.first_trial = 0;
+  merged.first_trial = into.Begin(a.options.trials);
   merged.strategies.resize(a.strategies.size());
   for (std::size_t s = 0; s < a.strategies.size(); ++s) {
     merged.strategies[s].strategy = a.strategies[s].strategy;
     merged.strategies[s].plan_source = a.strategies[s].plan_source;
     merged.strategies[s].phase_names = a.strategies[s].phase_names;
   }
-  long next = 0;
+  long next = merged.first_trial;
   for (std::size_t k : order) {
     const CampaignResult& part = parts[k];
     if (part.first_trial != next) {
@@ -193,10 +196,12 @@ CampaignResult MergeCampaigns(const std::vector<CampaignResult>& parts,
     merged.wall_seconds += part.wall_seconds;
     next += static_cast<long>(part.worlds.size());
   }
-  if (next != a.options.trials) {
+  const long end = into.End(a.options.trials);
+  if (next != end) {
     Fail(paths[order.back()], "shard.end_trial",
-         "trials " + std::to_string(next) + " to " + std::to_string(a.options.trials - 1) +
-             " are in no report");
+         next > end ? "holds trials beyond " + std::to_string(end - 1)
+                    : "trials " + std::to_string(next) + " to " + std::to_string(end - 1) +
+                          " are in no report");
   }
   return merged;
 }

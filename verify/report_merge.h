@@ -18,9 +18,10 @@ CampaignResult ReadCampaignReport(const std::string& text, const std::string& pa
 
 // The shards of one campaign merged: the same task, seed, trial count, model error, shard
 // count and strategies (with the same phases), trial ranges that do not overlap and
-// together cover every trial. Throws io::InputError naming the offending report
-// (`paths[i]`) otherwise.
+// together cover every trial of `into` (by default the whole campaign; a shard K/N when the
+// parts are its pieces, Shard::Piece). The result is that of `into`, its wall time the sum of
+// the parts'. Throws io::InputError naming the offending report (`paths[i]`) otherwise.
 CampaignResult MergeCampaigns(const std::vector<CampaignResult>& parts,
-                              const std::vector<std::string>& paths);
+                              const std::vector<std::string>& paths, const Shard& into = {});
 
 }  // namespace finemotion::verify

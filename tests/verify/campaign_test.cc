@@ -88,6 +88,67 @@ TEST(Campaign, ReportIsTheSameForAnyThreadCount) {
   }
 }
 
+// `mpirun -n P finemotion verify --shard K/N` hands rank r piece r of the shard: every way
+// of splitting small campaigns must partition the shard's trials, in order, with no piece
+// empty while N·P <= T.
+TEST(Shard, PiecesPartitionTheShard) {
+  constexpr long kMaxTrials = 40;
+  constexpr int kMaxParts = 7;
+  for (long trials = 1; trials <= kMaxTrials; ++trials) {
+    for (int count = 1; count <= trials; ++count) {
+      for (int index = 1; index <= count; ++index) {
+        const Shard shard{index, count};
+        for (int parts = 1; parts <= kMaxParts; ++parts) {
+          long next = shard.Begin(trials);
+          for (int part = 0; part < parts; ++part) {
+            const Shard piece = shard.Piece(part, parts);
+            ASSERT_EQ(piece.Begin(trials), next)
+                << "T " << trials << " shard " << index << "/" << count << " piece " << part;
+            next = piece.End(trials);
+            if (static_cast<long>(count) * parts <= trials) {
+              EXPECT_LT(piece.Begin(trials), piece.End(trials))
+                  << "T " << trials << " shard " << index << "/" << count << " piece " << part;
+            }
+          }
+          EXPECT_EQ(next, shard.End(trials))
+              << "T " << trials << " shard " << index << "/" << count << " parts " << parts;
+        }
+      }
+    }
+  }
+}
+
+// What rank 0 of an MPI campaign does with the ranks' results: the pieces of a shard, written
+// and read back, merge into the very report of that shard run in one process.
+TEST(Campaign, PiecesOfAShardMergeIntoTheShardsReport) {
+  const io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
+  const std::vector<StrategyRun> runs = {Planned(task, "auto")};
+  CampaignOptions options;
+  options.trials = 6;
+  options.seed = 4;
+  options.threads = 1;
+  const Shard shard{2, 3};
+  options.shard = shard;
+  const std::string whole = CampaignReportJson(RunCampaign(task, runs, options));
+  constexpr int kRanks = 2;
+  std::vector<CampaignResult> pieces;
+  std::vector<std::string> names;
+  for (int rank = 0; rank < kRanks; ++rank) {
+    options.shard = shard.Piece(rank, kRanks);
+    names.push_back("rank " + std::to_string(rank));
+    pieces.push_back(
+        ReadCampaignReport(CampaignReportJson(RunCampaign(task, runs, options)), names.back()));
+  }
+  const CampaignResult merged = MergeCampaigns(pieces, names, shard);
+  EXPECT_EQ(merged.options.shard.index, shard.index);
+  EXPECT_EQ(merged.options.shard.count, shard.count);
+  EXPECT_EQ(WithoutTiming(CampaignReportJson(merged)).dump(), WithoutTiming(whole).dump());
+  // Pieces of another shard, or a piece missing, are refused.
+  EXPECT_THROW(MergeCampaigns(pieces, names, Shard{1, 3}), io::InputError);
+  EXPECT_THROW(MergeCampaigns({pieces[0]}, {names[0]}, shard), io::InputError);
+  EXPECT_THROW(MergeCampaigns({pieces[1]}, {names[1]}, shard), io::InputError);
+}
+
 TEST(Campaign, WithoutUncertaintyOrModelErrorEveryTrialIsTheNominalRun) {
   io::Task task = io::LoadTask(kSourceDir / "data/tasks/planar_peg_in_hole.yaml");
   task.uncertainty = {};
