@@ -10,6 +10,7 @@
 
 #include "cli/contact_command.h"
 #include "cli/exit_codes.h"
+#include "cli/mpi_ranks.h"
 #include "cli/plan_command.h"
 #include "cli/robot_command.h"
 #include "cli/schema_command.h"
@@ -320,6 +321,9 @@ Examples:
   finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 1000 --shard 2/2 -o b.json
   finemotion merge a.json b.json -o all.json
   finemotion verify data/tasks/cylinder_peg_in_hole.yaml --trials 10000 -o r.json --resume
+  mpirun -n 8 finemotion verify data/tasks/planar_peg_in_hole.yaml --trials 100000 -o r.json
+Over MPI (docs/scaling.md): the ranks split the trials (of the --shard, if given), rank 0
+writes the report a single process writes; --resume and --checkpoint need a single process.
 Long campaigns: with -o (or --checkpoint FILE) the finished trials are written to
 r.json.checkpoint every few seconds; after an interruption (even SIGKILL) the same command
 with --resume goes on from there, and the report is the one an uninterrupted run writes.
@@ -474,6 +478,11 @@ int main(int argc, char** argv) {
   const CLI::App* merge = AddMerge(app, merge_options);
   cli::SchemaOptions schema_options;
   const CLI::App* schema = AddSchema(app, schema_options);
+  // Under mpirun every rank meets the same error (verify's ranks agree on the first one,
+  // cli/mpi_ranks.h): rank 0 alone prints it, the others only exit with its code. A stream
+  // without a buffer writes nothing.
+  std::ostream no_output(nullptr);
+  std::ostream& err = cli::DetectMpiLaunch().rank == 0 ? std::cerr : no_output;
 
   try {
     app.parse(argc, argv);
@@ -488,27 +497,27 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version arrive as "errors" with exit code 0.
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "finemotion: error: " << e.what() << " (see 'finemotion "
-              << (zones->parsed()      ? "zones "
-                  : contact->parsed()  ? "contact "
-                  : robot->parsed()    ? "robot "
-                  : plan->parsed()     ? "plan "
-                  : simulate->parsed() ? "simulate "
-                  : verify->parsed()   ? "verify "
-                  : merge->parsed()    ? "merge "
-                  : schema->parsed()   ? "schema "
-                                       : "")
-              << "--help')\n";
+    err << "finemotion: error: " << e.what() << " (see 'finemotion "
+        << (zones->parsed()      ? "zones "
+            : contact->parsed()  ? "contact "
+            : robot->parsed()    ? "robot "
+            : plan->parsed()     ? "plan "
+            : simulate->parsed() ? "simulate "
+            : verify->parsed()   ? "verify "
+            : merge->parsed()    ? "merge "
+            : schema->parsed()   ? "schema "
+                                 : "")
+        << "--help')\n";
     return cli::kExitBadInput;
   } catch (const std::invalid_argument& e) {  // io::InputError and bad library arguments
-    std::cerr << "finemotion: error: " << e.what() << "\n";
+    err << "finemotion: error: " << e.what() << "\n";
     return cli::kExitBadInput;
   } catch (const io::OutputError& e) {
-    std::cerr << "finemotion: error: " << e.what() << "\n";
+    err << "finemotion: error: " << e.what() << "\n";
     return cli::kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "finemotion: internal error: " << e.what()
-              << " (please report it with the command and the task file)\n";
+    err << "finemotion: internal error: " << e.what()
+        << " (please report it with the command and the task file)\n";
     return cli::kExitInternal;
   }
   return cli::kExitOk;

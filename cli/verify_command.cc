@@ -9,9 +9,11 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "cli/exit_codes.h"
+#include "cli/mpi_ranks.h"
 #include "cli/option_field.h"
 #include "cli/plan_command.h"
 #include "control/plan_file.h"
@@ -103,10 +105,16 @@ verify::Shard ParseShard(const std::string& text, long trials) {
   return shard;
 }
 
-}  // namespace
+// Everything a campaign needs, every input checked (io::InputError) before any trial runs.
+struct PreparedCampaign {
+  io::Task task;
+  verify::CampaignOptions campaign;
+  std::vector<verify::StrategyRun> runs;
+};
 
-int RunVerify(const VerifyOptions& options, std::ostream& out) {
-  const io::Task task = io::LoadTask(options.task_path);
+PreparedCampaign Prepare(const VerifyOptions& options) {
+  PreparedCampaign p;
+  p.task = io::LoadTask(options.task_path);
   if (options.trials < 1 || options.trials > kMaxTrials) {
     throw io::InputError(
         OptionField("--trials"),
@@ -117,7 +125,7 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
                                                        " must be between 0 (every core) and " +
                                                        std::to_string(kMaxThreads));
   }
-  verify::CampaignOptions campaign;
+  verify::CampaignOptions& campaign = p.campaign;
   if (!options.shard.empty()) campaign.shard = ParseShard(options.shard, options.trials);
   campaign.trials = options.trials;
   campaign.seed = options.seed;
@@ -132,24 +140,42 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
   if (!campaign.model_error.IsValid(&why)) {
     throw io::InputError(OptionField("--mass-error, --com-error"), why);
   }
-  const std::vector<verify::StrategyRun> runs = ChooseRuns(task, options);
-  for (const verify::StrategyRun& run : runs) control::ValidatePlanForTask(run.plan, task);
+  p.runs = ChooseRuns(p.task, options);
+  for (const verify::StrategyRun& run : p.runs) control::ValidatePlanForTask(run.plan, p.task);
+  return p;
+}
 
-  // A progress line on a terminal only: a log file or a pipe gets the report alone.
-  const bool show = options.progress && isatty(fileno(stderr)) != 0;
+// A progress line on stderr when it is a terminal (a log file or a pipe gets the report
+// alone), `who` in front of it; none otherwise.
+verify::CampaignProgress ProgressLine(const VerifyOptions& options, const std::string& who) {
+  if (!options.progress || isatty(fileno(stderr)) == 0) return {};
   const auto start = std::chrono::steady_clock::now();
-  verify::CampaignProgress progress;
-  if (show) {
-    progress = [&](long done, long total) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double rate = elapsed > 0 ? done / elapsed : 0;
-      const double eta = rate > 0 ? (total - done) / rate : 0;
-      std::fprintf(stderr, "\r  %ld / %ld trials  %.0f /s  ETA %.0f s   ", done, total, rate, eta);
-      if (done == total) std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-    };
+  return [start, who](long done, long total) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = elapsed > 0 ? done / elapsed : 0;
+    const double eta = rate > 0 ? (total - done) / rate : 0;
+    std::fprintf(stderr, "\r  %s%ld / %ld trials  %.0f /s  ETA %.0f s   ", who.c_str(), done, total,
+                 rate, eta);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+}
+
+// The JSON report to `output_path` (atomically; none when empty) and the report on `out`:
+// the JSON with `json`, else the table. What verify and merge write alike.
+void WriteReport(const verify::CampaignResult& result, const std::string& output_path, bool json,
+                 std::ostream& out) {
+  const std::string text = verify::CampaignReportJson(result);
+  if (!output_path.empty()) {
+    const std::vector<io::FileContents> files = {{output_path, text}};
+    io::WriteFilesAtomically(files);
   }
+  out << (json ? text : verify::CampaignReportText(result)) << std::flush;
+}
+
+// The campaign in this one process, with checkpoints and --resume.
+int RunHere(const VerifyOptions& options, const PreparedCampaign& p, std::ostream& out) {
   // Checkpoints go next to the report unless a file is named; none without either.
   const std::string checkpoint_path =
       !options.checkpoint_path.empty()
@@ -166,7 +192,8 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
   std::optional<verify::CampaignResult> finished;
   if (options.resume && std::filesystem::exists(checkpoint_path)) {
     finished = verify::ReadCampaignReport(ReadText(checkpoint_path), checkpoint_path);
-    const std::string why_not = verify::ResumeMismatch(*finished, campaign, runs, task.dimension);
+    const std::string why_not =
+        verify::ResumeMismatch(*finished, p.campaign, p.runs, p.task.dimension);
     if (!why_not.empty()) {
       io::InputLocation where;
       where.file = checkpoint_path;
@@ -179,18 +206,105 @@ int RunVerify(const VerifyOptions& options, std::ostream& out) {
       io::WriteFileAtomically(checkpoint_path, verify::CampaignReportJson(done));
     };
   }
-  const verify::CampaignResult result =
-      verify::RunCampaign(task, runs, campaign, progress, options.task_path, checkpoint);
-  const std::string json = verify::CampaignReportJson(result);
-  if (!options.output_path.empty()) {
-    const std::vector<io::FileContents> files = {{options.output_path, json}};
-    io::WriteFilesAtomically(files);
-  }
-  out << (options.json ? json : verify::CampaignReportText(result)) << std::flush;
+  const verify::CampaignResult result = verify::RunCampaign(
+      p.task, p.runs, p.campaign, ProgressLine(options, ""), options.task_path, checkpoint);
+  WriteReport(result, options.output_path, options.json, out);
   // The report is out: the checkpoint has served (a campaign without -o keeps it until its
   // report has been printed).
   if (!checkpoint_path.empty()) std::filesystem::remove(checkpoint_path);
   return kExitOk;
+}
+
+// What only a campaign over several ranks refuses. A checkpoint would hold one rank's piece,
+// which depends on the rank count; shards (each a job that can resume) are the way to make a
+// long campaign survive interruptions (docs/scaling.md).
+void CheckRanks(const VerifyOptions& options, const verify::CampaignOptions& campaign, int ranks) {
+  if (options.resume || !options.checkpoint_path.empty()) {
+    throw io::InputError(OptionField("--resume, --checkpoint"),
+                         "not available with " + std::to_string(ranks) +
+                             " MPI ranks: run --shard K/N jobs instead, each of which can "
+                             "resume (docs/scaling.md)");
+  }
+  // Every rank needs a trial: piece r of shard K/N is shard (K-1)P + r + 1 of N·P, and
+  // each of those holds one when N·P <= T.
+  const int count = campaign.shard.count;
+  if (static_cast<long>(count) * ranks > campaign.trials) {
+    const std::string most = std::to_string(campaign.trials / count);
+    throw io::InputError(
+        OptionField("mpirun -n"),
+        std::to_string(ranks) + " ranks for " + std::to_string(campaign.trials) + " trials" +
+            (count > 1 ? " in " + std::to_string(count) + " shards" : std::string()) +
+            ": every rank needs a trial; use at most " + most + " ranks");
+  }
+}
+
+// The campaign split over the ranks of an MPI launch: rank r runs piece r of the shard
+// (verify::Shard::Piece), rank 0 gathers the pieces' reports, merges them into the shard's
+// result (the very one a single process computes) and alone writes and prints it.
+int RunOnRanks(const VerifyOptions& options, MpiRanks& ranks, std::ostream& out) {
+  // Every rank checks the inputs (each may read its own copy of the files); all stop on the
+  // first failure, which main() prints on rank 0 alone.
+  std::optional<PreparedCampaign> p;
+  RankFailure failure;
+  try {
+    p = Prepare(options);
+    CheckRanks(options, p->campaign, ranks.size());
+  } catch (const std::invalid_argument& e) {
+    failure = {kExitBadInput, e.what()};
+  } catch (const std::exception& e) {
+    failure = {kExitInternal, e.what()};
+  }
+  failure = ranks.FirstFailure(failure);
+  if (failure.exit_code == kExitBadInput) throw std::invalid_argument(failure.message);
+  if (failure.exit_code != kExitOk) throw std::runtime_error(failure.message);
+
+  const auto start = std::chrono::steady_clock::now();
+  verify::CampaignOptions piece = p->campaign;
+  piece.shard = p->campaign.shard.Piece(ranks.rank(), ranks.size());
+  // Rank 0's own rate: the ranks run alike, so it stands for each.
+  const verify::CampaignProgress progress =
+      ranks.rank() == 0 ? ProgressLine(options, "rank 0 of " + std::to_string(ranks.size()) + ": ")
+                        : verify::CampaignProgress();
+  std::vector<std::string> reports;
+  try {
+    const verify::CampaignResult mine =
+        verify::RunCampaign(p->task, p->runs, piece, progress, options.task_path);
+    reports = ranks.GatherToRoot(verify::CampaignReportJson(mine));
+  } catch (const std::exception& e) {
+    // The other ranks wait for this one in GatherToRoot: end them all.
+    std::fprintf(stderr,
+                 "finemotion: internal error on rank %d of %d: %s (please report it with the "
+                 "command and the task file)\n",
+                 ranks.rank(), ranks.size(), e.what());
+    ranks.Abort(kExitInternal);
+  }
+  if (ranks.rank() != 0) return kExitOk;
+  std::vector<verify::CampaignResult> pieces;
+  std::vector<std::string> names;
+  verify::CampaignResult result;
+  try {
+    for (std::size_t r = 0; r < reports.size(); ++r) {
+      names.push_back("rank " + std::to_string(r));
+      pieces.push_back(verify::ReadCampaignReport(reports[r], names.back()));
+    }
+    result = verify::MergeCampaigns(pieces, names, p->campaign.shard);
+  } catch (const std::invalid_argument& e) {
+    // The ranks' own reports that do not merge are a bug, not bad input.
+    throw std::logic_error(std::string("the ranks' pieces do not merge: ") + e.what());
+  }
+  result.options = p->campaign;
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  WriteReport(result, options.output_path, options.json, out);
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunVerify(const VerifyOptions& options, std::ostream& out) {
+  MpiRanks ranks;  // one rank unless an MPI launcher started this process
+  if (ranks.size() > 1) return RunOnRanks(options, ranks, out);
+  return RunHere(options, Prepare(options), out);
 }
 
 int RunMerge(const MergeOptions& options, std::ostream& out) {
@@ -201,13 +315,8 @@ int RunMerge(const MergeOptions& options, std::ostream& out) {
   for (const std::string& path : options.inputs) {
     parts.push_back(verify::ReadCampaignReport(ReadText(path), path));
   }
-  const verify::CampaignResult merged = verify::MergeCampaigns(parts, options.inputs);
-  const std::string json = verify::CampaignReportJson(merged);
-  if (!options.output_path.empty()) {
-    const std::vector<io::FileContents> files = {{options.output_path, json}};
-    io::WriteFilesAtomically(files);
-  }
-  out << (options.json ? json : verify::CampaignReportText(merged)) << std::flush;
+  WriteReport(verify::MergeCampaigns(parts, options.inputs), options.output_path, options.json,
+              out);
   return kExitOk;
 }
 

@@ -15,6 +15,29 @@ find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(CLI11 2.1 REQUIRED CONFIG)
 # TBB: the verifier's trials in parallel (verify/campaign.cc, private).
 find_package(TBB 2021 REQUIRED CONFIG)
+# MPI: `mpirun -n P finemotion verify` splits a campaign over ranks (cli/mpi_ranks.cc, the
+# only file that sees it; docs/scaling.md). AUTO builds it when Debian's OpenMPI is there,
+# ON requires it, OFF leaves it out; FINEMOTION_MPI says what this build has.
+set(FINEMOTION_WITH_MPI AUTO CACHE STRING "MPI build of verify: AUTO (when MPI is found), ON, OFF")
+set_property(CACHE FINEMOTION_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
+string(TOUPPER "${FINEMOTION_WITH_MPI}" _fm_with_mpi)
+if(_fm_with_mpi STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX)
+  set(FINEMOTION_MPI ${MPI_CXX_FOUND})
+elseif(_fm_with_mpi MATCHES "^(ON|YES|TRUE|Y|1)$")
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  set(FINEMOTION_MPI ON)
+elseif(_fm_with_mpi MATCHES "^(OFF|NO|FALSE|N|0)$")
+  set(FINEMOTION_MPI OFF)
+else()
+  # A typo must not silently mean ON (CMake takes any other string as true).
+  message(FATAL_ERROR "FINEMOTION_WITH_MPI=${FINEMOTION_WITH_MPI}: must be AUTO, ON or OFF")
+endif()
+if(FINEMOTION_MPI)
+  message(STATUS "finemotion: MPI build of verify (MPI ${MPI_CXX_VERSION}, ${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "finemotion: no MPI (FINEMOTION_WITH_MPI=${FINEMOTION_WITH_MPI})")
+endif()
 # NLopt ships two configs (nlopt and nlopt_cxx); which one a plain find_package meets depends
 # on the search order, so pin the C++ one (the planner's robust choice uses its nlopt.hpp).
 if(NOT NLopt_DIR)
