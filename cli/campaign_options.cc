@@ -1,5 +1,9 @@
 #include "cli/campaign_options.h"
 
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
 #include <stdexcept>
 
 #include "cli/option_field.h"
@@ -35,6 +39,22 @@ verify::ModelError ParseModelErrorOptions(double mass_error, const std::string& 
     throw io::InputError(OptionField("--mass-error, --com-error"), why);
   }
   return model_error;
+}
+
+std::function<void(long done, long total)> TerminalProgress(bool enabled, const std::string& prefix,
+                                                            const std::string& unit) {
+  if (!enabled || isatty(fileno(stderr)) == 0) return {};
+  const auto start = std::chrono::steady_clock::now();
+  return [start, prefix, unit](long done, long total) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = elapsed > 0 ? done / elapsed : 0;
+    const double eta = rate > 0 ? (total - done) / rate : 0;
+    std::fprintf(stderr, "\r  %s%ld / %ld %s  %.0f /s  ETA %.0f s   ", prefix.c_str(), done, total,
+                 unit.c_str(), rate, eta);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
 }
 
 }  // namespace finemotion::cli

@@ -61,6 +61,12 @@ void BroadcastText(std::string& text, int root) {
   text.resize(std::min(length, kChunk));
   MPI_Bcast(text.data(), static_cast<int>(text.size()), MPI_CHAR, root, MPI_COMM_WORLD);
 }
+
+void FinalizeAtExit() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
 #endif
 
 }  // namespace
@@ -83,6 +89,11 @@ MpiRanks::MpiRanks() {
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   initialised_ = true;
+  // Finalised at exit, not in the destructor: an error leaves RunVerify by an exception, and
+  // main() prints rank 0's line only after that. MPI_Finalize waits for every rank (Open MPI
+  // fences there), so with it at exit no rank leaves before rank 0 has printed; mpirun ends
+  // the job at the first non-zero exit and would otherwise cut that line off.
+  std::atexit(FinalizeAtExit);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
 #else
@@ -96,11 +107,7 @@ MpiRanks::MpiRanks() {
 #endif
 }
 
-MpiRanks::~MpiRanks() {
-#if FINEMOTION_WITH_MPI
-  if (initialised_) MPI_Finalize();
-#endif
-}
+MpiRanks::~MpiRanks() = default;  // MPI_Finalize runs at exit (see the constructor)
 
 RankFailure MpiRanks::FirstFailure(const RankFailure& mine) {
 #if FINEMOTION_WITH_MPI

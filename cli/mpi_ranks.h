@@ -34,7 +34,7 @@ class MpiRanks {
   // do); otherwise this is the one rank. Throws io::InputError when several ranks were
   // launched but this finemotion was built without MPI: each would run the whole campaign.
   MpiRanks();
-  ~MpiRanks();  // MPI_Finalize, when MPI was initialised
+  ~MpiRanks();  // MPI_Finalize runs at exit, after main() has printed any error
   MpiRanks(const MpiRanks&) = delete;
   MpiRanks& operator=(const MpiRanks&) = delete;
 

@@ -1,7 +1,5 @@
 #include "cli/verify_command.h"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -134,23 +132,6 @@ PreparedCampaign Prepare(const VerifyOptions& options) {
   return p;
 }
 
-// A progress line on stderr when it is a terminal (a log file or a pipe gets the report
-// alone), `who` in front of it; none otherwise.
-verify::CampaignProgress ProgressLine(const VerifyOptions& options, const std::string& who) {
-  if (!options.progress || isatty(fileno(stderr)) == 0) return {};
-  const auto start = std::chrono::steady_clock::now();
-  return [start, who](long done, long total) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double rate = elapsed > 0 ? done / elapsed : 0;
-    const double eta = rate > 0 ? (total - done) / rate : 0;
-    std::fprintf(stderr, "\r  %s%ld / %ld trials  %.0f /s  ETA %.0f s   ", who.c_str(), done, total,
-                 rate, eta);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  };
-}
-
 // The JSON report to `output_path` and, with a task, the figure to `svg_path` (together,
 // atomically; none when empty), then the report on `out`: the JSON with `json`, else the
 // table. What verify and merge write alike.
@@ -204,7 +185,8 @@ int RunHere(const VerifyOptions& options, const PreparedCampaign& p, std::ostrea
     };
   }
   const verify::CampaignResult result = verify::RunCampaign(
-      p.task, p.runs, p.campaign, ProgressLine(options, ""), options.task_path, checkpoint);
+      p.task, p.runs, p.campaign, TerminalProgress(options.progress, "", "trials"),
+      options.task_path, checkpoint);
   WriteReport(result, options, &p.task, out);
   // The report is out: the checkpoint has served (a campaign without -o keeps it until its
   // report has been printed).
@@ -260,8 +242,10 @@ int RunOnRanks(const VerifyOptions& options, MpiRanks& ranks, std::ostream& out)
   piece.shard = p->campaign.shard.Piece(ranks.rank(), ranks.size());
   // Rank 0's own rate: the ranks run alike, so it stands for each.
   const verify::CampaignProgress progress =
-      ranks.rank() == 0 ? ProgressLine(options, "rank 0 of " + std::to_string(ranks.size()) + ": ")
-                        : verify::CampaignProgress();
+      ranks.rank() == 0
+          ? TerminalProgress(options.progress, "rank 0 of " + std::to_string(ranks.size()) + ": ",
+                             "trials")
+          : verify::CampaignProgress();
   std::vector<std::string> reports;
   try {
     const verify::CampaignResult mine =

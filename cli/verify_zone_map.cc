@@ -1,9 +1,5 @@
 #include "cli/verify_zone_map.h"
 
-#include <unistd.h>
-
-#include <chrono>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -73,19 +69,7 @@ int RunVerifyZoneMap(const VerifyOptions& options, std::ostream& out) {
                              std::string(io::ToString(task.kind)) + " task");
   }
 
-  // A progress line on a terminal only, as for a campaign.
-  const bool show = options.progress && isatty(fileno(stderr)) != 0;
-  const auto start = std::chrono::steady_clock::now();
-  verify::ZoneMapProgress progress;
-  if (show) {
-    progress = [&](long done, long total) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "\r  %ld / %ld cells  %.0f s   ", done, total, elapsed);
-      if (done == total) std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-    };
-  }
+  const verify::ZoneMapProgress progress = TerminalProgress(options.progress, "", "cells");
   verify::ZoneMapCampaignResult result;
   try {
     result = verify::RunZoneMapCampaign(task, sweep, progress, options.task_path);

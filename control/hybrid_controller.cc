@@ -160,15 +160,19 @@ bool HybridControllerOptions::IsValid(std::string* why) const {
                   std::to_string(value));
     }
   }
-  if (!(ki_position < kp_position * kv_position) && ki_position > 0) {
-    return fail("ki_position must be below kp_position * kv_position (" +
-                std::to_string(kp_position * kv_position) + " 1/s^3) for a stable loop, got " +
-                std::to_string(ki_position));
-  }
-  if (!(ki_orientation < kp_orientation * kv_orientation) && ki_orientation > 0) {
-    return fail("ki_orientation must be below kp_orientation * kv_orientation (" +
-                std::to_string(kp_orientation * kv_orientation) +
-                " 1/s^3) for a stable loop, got " + std::to_string(ki_orientation));
+  // Each motion loop s³ + k_v s² + k_p s + k_i is stable only while k_i < k_p k_v.
+  const struct {
+    const char *ki_name, *product;
+    double ki, kp, kv;
+  } loops[] = {{"ki_position", "kp_position * kv_position", ki_position, kp_position, kv_position},
+               {"ki_orientation", "kp_orientation * kv_orientation", ki_orientation, kp_orientation,
+                kv_orientation}};
+  for (const auto& loop : loops) {
+    if (loop.ki > 0 && !(loop.ki < loop.kp * loop.kv)) {
+      return fail(std::string(loop.ki_name) + " must be below " + loop.product + " (" +
+                  std::to_string(loop.kp * loop.kv) + " 1/s^3) for a stable loop, got " +
+                  std::to_string(loop.ki));
+    }
   }
   for (int i = 0; i < max_joint_torque.size(); ++i) {
     if (!(max_joint_torque(i) > 0)) {  // +inf allowed: no limit on that joint
