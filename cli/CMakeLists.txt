@@ -11,7 +11,7 @@ endif()
 # the only file that includes CLI11 (it costs seconds to compile).
 finemotion_add_library(cli
   SOURCES campaign_options.cc contact_command.cc export_mjcf_command.cc plan_command.cc pose_option.cc
-          task_option.cc
+          task_arm.cc task_option.cc
           quantity_option.cc robot_command.cc schema_command.cc simulate_command.cc
           verify_command.cc verify_zone_map.cc zones_command.cc
   PUBLIC_DEPS finemotion::verify finemotion::planner finemotion::sim finemotion::contact finemotion::control

@@ -7,6 +7,7 @@
 #include "cli/option_field.h"
 #include "cli/pose_option.h"
 #include "cli/quantity_option.h"
+#include "cli/task_arm.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/task_loader.h"
@@ -28,6 +29,18 @@ int RunExportMjcf(const ExportMjcfOptions& options, std::ostream& out) {
                                                     " must be between 8 and 1024 boxes");
   }
   mjcf.ring_segments = options.ring_segments;
+  if (options.robot) {
+    if (task.robot.model == "free") {
+      throw io::InputError(OptionField("--robot"),
+                           "the task's robot is free (the peg alone, no arm to export); name an "
+                           "arm in its robot: (" +
+                               std::string(task.dimension == 2 ? "planar3r"
+                                                               : "puma560, arm7 or a "
+                                                                 "URDF file") +
+                               ")");
+    }
+    mjcf.arm = TaskArm(task, options.task_path);
+  }
   std::string xml;
   try {
     xml = sim::ExportMjcf(task, mjcf);

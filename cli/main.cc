@@ -560,6 +560,11 @@ faces touch the bore circle (the fit is exact across a face and looser by at mos
 R (1/cos(pi/N) - 1) at its corners: 12 um for R = 10 mm and 64 boxes). The peg is a body with
 the task's size and the native simulator's mass properties, a free joint (planar tasks: slide
 x, slide y, hinge z, so the motion stays in the plane), and a site "wrist" at its frame.
+With --robot the task's arm (robot: planar3r, puma560, arm7 or a URDF) holds the peg instead:
+its bodies and joints with the robot model's inertias, a motor per joint (the control is the
+joint torque), the peg welded to its last link, the base level where the ready posture holds
+the peg at the start pose (docs/simulator.md, "Arms"), and a keyframe "start" with the joint
+coordinates of that pose.
 Contact, timestep and solver settings are the ones '--engine mujoco' runs with, each
 explained in a comment: elliptic friction cones, impratio, noslip iterations, solref /
 solimp, zero margin, a 0.2 ms step. Load it with mj_loadXML or MuJoCo's simulate viewer.
@@ -568,6 +573,7 @@ Examples:
   finemotion export-mjcf data/tasks/cylinder_peg_in_hole.yaml -o scene.xml
   finemotion export-mjcf data/tasks/planar_peg_in_hole.yaml --offset "0.1 mm, 0, 0.2 deg" --check
   finemotion export-mjcf data/tasks/box_peg_in_hole.yaml --mu 0.4 > box.xml
+  finemotion export-mjcf data/tasks/arm7_peg_in_hole.yaml --robot --check -o arm7.xml
 The file is written atomically: on any error no file is created or changed.
 Exit codes: 0 written; 2 bad input or usage (one line says why, no file); 3 internal error
 (--check: MuJoCo did not load it cleanly).)";
@@ -591,6 +597,9 @@ CLI::App* AddExportMjcf(CLI::App& app, cli::ExportMjcfOptions& options) {
   e->add_option("--ring", options.ring_segments, "boxes in the ring of a round hole")
       ->capture_default_str()
       ->type_name("N");
+  e->add_flag("--robot", options.robot,
+              "the task's arm (its robot:) holds the peg, on the standard mount, with a motor "
+              "per joint");
   e->add_flag("--check", options.check,
               "load the model in MuJoCo before writing it; any error or warning fails");
   e->footer(kExportMjcfFooter);

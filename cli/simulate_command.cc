@@ -9,6 +9,7 @@
 #include "cli/option_field.h"
 #include "cli/pose_option.h"
 #include "cli/quantity_option.h"
+#include "cli/task_arm.h"
 #include "cli/task_option.h"
 #include "control/plan_file.h"
 #include "io/atomic_file.h"
@@ -88,11 +89,18 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out) {
   if (!options.estimate_com.empty())
     rollout.estimate_com_offset = ParseComOffset(options.estimate_com);
   rollout.record_trace = !options.trace_path.empty() || !options.svg_path.empty();
+  rollout.arm = TaskArm(task, options.task_path);
+  if (rollout.arm && engine == sim::Engine::kMujoco) {
+    throw io::InputError(OptionField("--engine mujoco"),
+                         "runs the free object only; the task's robot (" + RobotName(task) +
+                             ") runs on the native engine");
+  }
 
   sim::RolloutReport report;
   report.task_source = TaskSource(options.task_path, options.clearance, task);
   report.plan_source = options.plan_path;
   report.engine = options.engine;
+  report.robot = RobotName(task);
   report.offset = offset;
   report.X_NT = rollout.X_NT;
   report.seed = options.seed;

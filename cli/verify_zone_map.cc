@@ -7,6 +7,7 @@
 #include "cli/exit_codes.h"
 #include "cli/option_field.h"
 #include "cli/quantity_option.h"
+#include "cli/task_arm.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/task_loader.h"
@@ -41,6 +42,12 @@ void RefuseCampaignOptions(const VerifyOptions& options) {
 int RunVerifyZoneMap(const VerifyOptions& options, std::ostream& out) {
   RefuseCampaignOptions(options);
   const io::Task task = io::LoadTask(options.task_path);
+  // The zone map is the object's (the paper's Figure 3): the analytic zones know no arm.
+  if (task.robot.model != "free") {
+    throw io::InputError(OptionField("--zone-map"),
+                         "measures the zones of the free object; the task names a robot (" +
+                             RobotName(task) + "): remove its robot: line");
+  }
   const ZoneMapVerifyOptions& z = options.zone_map;
   if (z.grid < 2 || z.grid > kMaxGrid) {
     throw io::InputError(OptionField("--grid"), std::to_string(z.grid) + " must be between 2 and " +

@@ -80,6 +80,10 @@ find_package(NLopt 2.7 REQUIRED CONFIG)
 # urdfdom: the URDF loader (control/urdf_loader.cc, private); its config gives imported
 # targets urdfdom::urdfdom_model (and brings console_bridge and urdfdom_headers).
 find_package(urdfdom REQUIRED CONFIG)
+# TinyXML 2.6, the XML parser urdfdom 3.0 reads with: the URDF loader walks a file's joint graph
+# with it before urdfdom does, so that both see the same elements. No CMake config: pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 # KDL is the independent implementation our robot dynamics are checked and timed against:
 # tests and bench only. Its config defines no target, only orocos_kdl_LIBRARIES (a bare
 # library name) and include folders: wrap them in an imported target.

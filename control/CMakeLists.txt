@@ -27,4 +27,4 @@ finemotion_add_library(control
   # yaml-cpp for the DH files (through io/detail/yaml_reader.h), urdfdom for URDF, nlohmann-json
   # for plan files (control/plan_file.cc, through io/detail/json.h): all stay out of the public
   # headers.
-  PRIVATE_DEPS yaml-cpp urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS yaml-cpp urdfdom::urdfdom_model PkgConfig::TINYXML nlohmann_json::nlohmann_json)

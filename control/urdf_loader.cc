@@ -4,6 +4,7 @@
 // <inertial> on a moving link, floating and planar joints) name the element themselves.
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -245,61 +246,6 @@ std::size_t FirstInvalidUtf8(std::string_view text) {
   return std::string_view::npos;
 }
 
-// `text` without its comments and CDATA sections (each replaced by a blank).
-std::string WithoutCommentsAndCdata(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const std::string_view rest = text.substr(i);
-    std::string_view end;
-    if (rest.starts_with("<!--")) end = "-->";
-    if (rest.starts_with("<![CDATA[")) end = "]]>";
-    if (end.empty()) {
-      out += text[i++];
-      continue;
-    }
-    const std::size_t at = text.find(end, i + 4);
-    i = at == std::string_view::npos ? text.size() : at + end.size();
-    out += ' ';
-  }
-  return out;
-}
-
-// The value of attribute `name` in the first element `tag` ("<parent") of `text`, or empty.
-std::string AttributeOf(std::string_view text, std::string_view tag, std::string_view name) {
-  std::size_t at = 0;
-  while ((at = text.find(tag, at)) != std::string_view::npos) {
-    const std::size_t after = at + tag.size();
-    if (after < text.size() &&
-        (text[after] == ' ' || text[after] == '\t' || text[after] == '\n' || text[after] == '\r')) {
-      break;
-    }
-    at = after;
-  }
-  if (at == std::string_view::npos) return {};
-  const std::size_t tag_end = std::min(text.find('>', at), text.size());
-  const std::string_view element = text.substr(at, tag_end - at);
-  std::size_t i = 0;
-  while ((i = element.find(name, i)) != std::string_view::npos) {
-    std::size_t j = i + name.size();
-    const bool starts_word = i > 0 && (element[i - 1] == ' ' || element[i - 1] == '\t' ||
-                                       element[i - 1] == '\n' || element[i - 1] == '\r');
-    while (j < element.size() && (element[j] == ' ' || element[j] == '\t')) ++j;
-    if (!starts_word || j >= element.size() || element[j] != '=') {
-      i += name.size();
-      continue;
-    }
-    ++j;
-    while (j < element.size() && (element[j] == ' ' || element[j] == '\t')) ++j;
-    if (j >= element.size() || (element[j] != '"' && element[j] != '\'')) return {};
-    const std::size_t close = element.find(element[j], j + 1);
-    if (close == std::string_view::npos) return {};
-    return std::string(element.substr(j + 1, close - j - 1));
-  }
-  return {};
-}
-
 // The joint graph of `xml` as its <joint> elements give it (parent link, child link), read
 // before urdfdom sees the file: a joint whose child is its own parent, or a closed chain of
 // parents, makes urdfdom 3.0 link its links in a cycle of shared pointers and then fail
@@ -307,34 +253,31 @@ std::string AttributeOf(std::string_view text, std::string_view tag, std::string
 // fuzz/urdf_loader_fuzzer.cc on a joint with parent and child "carriage"). Any directed cycle
 // of parent -> child edges does it, also through a link with a second parent when urdfdom
 // then fails on something else. Returns the message for such a graph, or empty.
-std::string JointGraphCycle(std::string_view xml) {
-  const std::string text = WithoutCommentsAndCdata(xml);
+std::string JointGraphCycle(const std::string& xml) {
+  // Read with urdfdom's own XML parser (TinyXML 2.6), walking the elements urdfdom walks
+  // (robot, its joint children, their parent and child), so that both see the same graph
+  // whatever the file hides in comments, CDATA, declarations or odd attributes. A file TinyXML
+  // cannot parse has no graph: urdfdom refuses it before linking anything.
+  TiXmlDocument document;
+  document.Parse(xml.c_str());
+  if (document.Error()) return {};
+  const TiXmlElement* robot = document.FirstChildElement("robot");
+  if (robot == nullptr) return {};
   std::map<std::string, std::vector<std::string>> children;  // parent link -> child links
-  std::size_t i = 0;
-  while ((i = text.find("<joint", i)) != std::string::npos) {
-    const std::size_t after = i + 6;
-    const std::size_t tag_end = text.find('>', i);
-    if (tag_end == std::string::npos) break;
-    if (after >= text.size() || !(text[after] == ' ' || text[after] == '\t' ||
-                                  text[after] == '\n' || text[after] == '\r')) {
-      i = after;
-      continue;
-    }
-    if (text[tag_end - 1] == '/') {
-      i = tag_end;
-      continue;
-    }
-    const std::size_t close = std::min(text.find("</joint", tag_end), text.size());
-    const std::string_view body = std::string_view(text).substr(tag_end, close - tag_end);
-    const std::string name =
-        AttributeOf(std::string_view(text).substr(i, tag_end - i + 1), "<joint", "name");
-    const std::string parent = AttributeOf(body, "<parent", "link");
-    const std::string child = AttributeOf(body, "<child", "link");
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const auto link_of = [&](const char* element) -> std::string {
+      const TiXmlElement* e = joint->FirstChildElement(element);
+      const char* link = e == nullptr ? nullptr : e->Attribute("link");
+      return link == nullptr ? std::string() : std::string(link);
+    };
+    const char* name_attribute = joint->Attribute("name");
+    const std::string name = name_attribute == nullptr ? "" : name_attribute;
+    const std::string parent = link_of("parent"), child = link_of("child");
     if (!parent.empty() && parent == child) {
       return "joint '" + name + "': its child link '" + child + "' is its parent";
     }
     if (!parent.empty() && !child.empty()) children[parent].push_back(child);
-    i = close;
   }
   // Depth-first, with an explicit stack (a file may chain 10^5 joints): a link met again while
   // it is still on the path closes a cycle.

@@ -19,6 +19,7 @@ packages=(
   libtinyxml2-dev                  # tests: check that SVG output is well-formed XML
   libbenchmark-dev                 # bench/
   liburdfdom-dev                   # URDF robot models (control/urdf_loader.cc)
+  libtinyxml-dev                   # urdfdom's XML parser, which the URDF loader also reads with
   liborocos-kdl-dev                # tests, bench: robot dynamics cross-check and baseline
   libtbb-dev                       # verify: trials in parallel
   libmujoco-dev libgl-dev libopengl-dev  # the MuJoCo engine and export-mjcf's load check

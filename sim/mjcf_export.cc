@@ -1,13 +1,18 @@
 #include "sim/mjcf_export.h"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "control/robot_dynamics.h"
+#include "sim/arm_plant.h"
 #include "sim/free_body.h"
 
 namespace finemotion::sim {
@@ -19,6 +24,9 @@ constexpr int kMinRingSegments = 8;
 // The hole part's wall and bottom thickness: at least 10 mm and the bore's radius, so that a
 // peg landing anywhere within the task's uncertainty (a fraction of a millimetre) lands on it.
 constexpr double kMinWall = 10e-3;  // m
+// The least mass (kg) and principal moment (kg m²) an arm's moving body gets in the export:
+// MuJoCo's floor is mjMINVAL (1e-15); this one is far below any arm's, and above rounding.
+constexpr double kMinInertial = 1e-12;
 
 // Shortest text that reads back as the same double.
 std::string Num(double x) {
@@ -129,6 +137,148 @@ void Check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("export-mjcf: " + what);
 }
 
+// Text for an XML attribute value: the characters XML reserves, escaped (URDF names may hold
+// any of them).
+std::string Xml(std::string_view text) {
+  std::string out;
+  for (const char ch : text) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += ch;
+    }
+  }
+  return out;
+}
+
+// The link a body carries: the first frame fixed to it (the child link of its joint; links
+// merged into it by fixed joints come later).
+const std::string& LinkName(const control::RobotModel& robot, int body) {
+  for (const control::LinkFrame& frame : robot.frames) {
+    if (frame.body == body) return frame.name;
+  }
+  return robot.bodies[body].joint_name;  // unreachable for a model of AddJoint
+}
+
+// An arm's checks, and its joint coordinates at the peg's start pose X_NP.
+control::VectorX ArmStart(const io::Task& task, const ArmMount& arm, const Eigen::Isometry3d& X_NP,
+                          const RigidBodyParams& peg) {
+  const control::RobotModel& robot = arm.robot;
+  Check(robot.kind == control::RobotKind::kTree && robot.nv > 0,
+        "the arm " + robot.name + " is not a tree of joints");
+  Check(robot.planar == (task.dimension == 2),
+        std::string("the arm ") + robot.name + " is " + (robot.planar ? "planar" : "spatial") +
+            " and the task of dimension " + std::to_string(task.dimension));
+  Check(robot.frames[robot.tip_frame].body >= 0, "the arm's last link does not move");
+  Check(arm.X_NB.matrix().allFinite() && arm.X_EP.matrix().allFinite(),
+        "the arm's mount must be finite");
+  Check(arm.q_seed.size() == robot.nq && arm.q_seed.allFinite(),
+        "the arm's seed posture needs " + std::to_string(robot.nq) + " finite values");
+  try {
+    return SolvePegPose(MountPeg(robot, arm.X_NB, arm.X_EP, peg), X_NP, arm.q_seed);
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("export-mjcf: the arm " + robot.name +
+                                " cannot put the peg at its start pose from its seed posture");
+  }
+}
+
+// The arm's bodies, from the static base body at X_NB down to the peg welded to the last link
+// (whose own elements peg_contents writes), nested as the model's tree.
+std::string ArmBodies(const ArmMount& arm,
+                      const std::function<std::string(const std::string&)>& peg_contents,
+                      bool doc) {
+  const control::RobotModel& robot = arm.robot;
+  const control::LinkFrame& tip = robot.frames[robot.tip_frame];
+  std::vector<std::vector<int>> children(robot.bodies.size());
+  std::vector<int> roots;
+  for (int j = 0; j < static_cast<int>(robot.bodies.size()); ++j) {
+    const int parent = robot.bodies[j].parent;
+    (parent < 0 ? roots : children[parent]).push_back(j);
+  }
+  std::ostringstream x;
+  if (doc) {
+    x << "    <!-- The arm " << Xml(robot.name) << " (" << Xml(robot.source)
+      << "): each body is the body frame B of one joint (control/robot_model.h),\n"
+         "         turning about (hinge) or sliding along (slide) its joint frame's z; inertials"
+         " about the\n"
+         "         centre of mass, from the robot model; no geoms: only the peg touches the hole,"
+         " as in\n"
+         "         the native simulator. The peg is welded to the last link, its top face on the"
+         " flange. -->\n";
+  }
+  x << "    <body name=\"arm.base\" pos=\"" << Vec(arm.X_NB.translation()) << "\" quat=\""
+    << Quat(arm.X_NB.rotation()) << "\">\n";
+  const std::function<void(int, int)> emit = [&](int j, int depth) {
+    const control::Body& b = robot.bodies[j];
+    const std::string in(6 + 2 * depth, ' ');
+    x << in << "<body name=\"arm." << Xml(LinkName(robot, j)) << "\" pos=\"" << Vec(b.p_PJ)
+      << "\" quat=\"" << Quat(b.R_PJ) << "\">\n";
+    x << in << "  <joint name=\"arm." << Xml(b.joint_name) << "\" type=\""
+      << (b.type == control::JointType::kRevolute ? "hinge" : "slide") << "\" axis=\"0 0 1\"/>\n";
+    // Robot models keep the inertia about B's origin (I_o = I_c − m [c]×[c]×); MJCF takes it
+    // about the centre of mass.
+    const Eigen::Vector3d c = b.mass > 0 ? Eigen::Vector3d(b.h / b.mass) : Eigen::Vector3d::Zero();
+    Eigen::Matrix3d cx;
+    cx << 0, -c.z(), c.y(), c.z(), 0, -c.x(), -c.y(), c.x(), 0;
+    const Eigen::Matrix3d I_c = b.I_o + b.mass * cx * cx;
+    // In principal axes, found here: MuJoCo's own eigen-solver (mju_eig3, for fullinertia)
+    // stops at about 1e-8 relative, which would be its joint-space model's error.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(I_c);
+    Eigen::Matrix3d axes = principal.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) = -axes.col(2);  // a rotation, not a reflection
+    // MuJoCo refuses a moving body whose mass or a principal moment is (near) zero — PUMA's
+    // link 1 has no mass, a rod no moment about its axis — so such a value is raised to
+    // kMinInertial, which changes the joint-space model by less than 1e-12 relative.
+    const double mass = std::max(b.mass, kMinInertial);
+    const Eigen::Vector3d moments = principal.eigenvalues().cwiseMax(kMinInertial);
+    if (doc && (mass != b.mass || moments != principal.eigenvalues())) {
+      x << in << "  <!-- mass " << Num(b.mass) << " kg, principal moments "
+        << Vec(principal.eigenvalues()) << " kg m^2 in the robot model; each below "
+        << Num(kMinInertial) << " raised to it (MuJoCo needs them positive) -->\n";
+    }
+    x << in << "  <inertial pos=\"" << Vec(c) << "\" quat=\"" << Quat(axes) << "\" mass=\""
+      << Num(mass) << "\" diaginertia=\"" << Vec(moments) << "\"/>\n";
+    for (const int child : children[j]) emit(child, depth + 1);
+    if (j == tip.body) {
+      Eigen::Isometry3d X_BL = Eigen::Isometry3d::Identity();
+      X_BL.linear() = tip.R_BL;
+      X_BL.translation() = tip.p_BL;
+      const Eigen::Isometry3d X_BP = X_BL * arm.X_EP;
+      x << in << "  <body name=\"peg\" pos=\"" << Vec(X_BP.translation()) << "\" quat=\""
+        << Quat(X_BP.rotation()) << "\">\n";
+      x << peg_contents(in + "    ");
+      x << in << "  </body>\n";
+    }
+    x << in << "</body>\n";
+  };
+  for (const int root : roots) emit(root, 0);
+  x << "    </body>\n";
+  return x.str();
+}
+
+// A motor per joint (control: the joint torque, or force for a slide), and the start keyframe.
+std::string ArmActuatorsAndStart(const ArmMount& arm, const control::VectorX& q0, bool doc) {
+  std::ostringstream x;
+  if (doc) {
+    x << "  <!-- One motor per joint, gear 1, unlimited: its control is the joint torque"
+         " (N m; N for a slide)\n"
+         "       the hybrid controller computes, Gamma = J0^T F. -->\n";
+  }
+  x << "  <actuator>\n";
+  for (const control::Body& b : arm.robot.bodies) {
+    x << "    <motor name=\"arm." << Xml(b.joint_name) << "\" joint=\"arm." << Xml(b.joint_name)
+      << "\" gear=\"1\"/>\n";
+  }
+  x << "  </actuator>\n";
+  x << "  <keyframe>\n    <key name=\"start\" qpos=\"";
+  for (int i = 0; i < q0.size(); ++i) x << (i > 0 ? " " : "") << Num(q0(i));
+  x << "\"/>\n  </keyframe>\n";
+  return x.str();
+}
+
 }  // namespace
 
 MjcfContactParams MjcfContact() { return MjcfContactParams(); }
@@ -146,9 +296,6 @@ std::string ExportMjcf(const io::Task& task, const MjcfOptions& options) {
   const MjcfContactParams k = MjcfContact();
   Check(k.time_constant >= 2 * options.timestep,
         "the timestep must be at most half the contact time constant (0.5 ms)");
-  const Eigen::Vector3d g = options.gravity_N.value_or(dim == 2 ? Eigen::Vector3d(0, -9.81, 0)
-                                                                : Eigen::Vector3d(0, 0, -9.81));
-  Check(g.allFinite(), "gravity must be finite");
   Eigen::Isometry3d X_NP = Eigen::Isometry3d::Identity();
   if (options.X_NP_start) {
     X_NP = *options.X_NP_start;
@@ -157,6 +304,15 @@ std::string ExportMjcf(const io::Task& task, const MjcfOptions& options) {
     X_NP.translation() =
         kDefaultStartHeight * (dim == 2 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ());
   }
+  std::optional<control::VectorX> arm_start;
+  if (options.arm) arm_start = ArmStart(task, *options.arm, X_NP, body);
+  // An arm falls under its own model's gravity (turned with its base, as sim::MountPeg does),
+  // so that MuJoCo's g(q) is the controller's.
+  const Eigen::Vector3d g = options.gravity_N.value_or(
+      options.arm ? Eigen::Vector3d(options.arm->X_NB.linear() * options.arm->robot.gravity_W)
+      : dim == 2  ? Eigen::Vector3d(0, -9.81, 0)
+                  : Eigen::Vector3d(0, 0, -9.81));
+  Check(g.allFinite(), "gravity must be finite");
 
   std::vector<Box> pieces;
   if (task.kind == io::TaskKind::kPegInHole) {
@@ -275,6 +431,37 @@ std::string ExportMjcf(const io::Task& task, const MjcfOptions& options) {
   }
   x << "    </body>\n";
 
+  // The peg's own elements, in P: its mass properties, its shape and the wrist site.
+  const auto peg_contents = [&](const std::string& indent) {
+    std::ostringstream p;
+    if (doc) {
+      p << indent
+        << "<!-- Mass properties of a uniform solid (sim::MakePegBody), as the native"
+           " simulator's. -->\n";
+    }
+    p << indent << "<inertial pos=\"" << Vec(body.p_PCm) << "\" mass=\"" << Num(body.mass)
+      << "\" diaginertia=\"" << Vec(body.inertia_P) << "\"/>\n";
+    if (task.peg.shape == geometry::PegShape::kCylinder) {
+      p << indent << "<geom name=\"peg\" type=\"cylinder\" size=\"" << Num(r) << " " << Num(L / 2)
+        << "\" pos=\"" << Vec((L / 2) * axis) << "\"/>\n";
+    } else {
+      const Eigen::Vector3d half =
+          dim == 2 ? Eigen::Vector3d(r, L / 2, r) : Eigen::Vector3d(r, r, L / 2);
+      p << indent << "<geom name=\"peg\" type=\"box\" size=\"" << Vec(half) << "\" pos=\""
+        << Vec((L / 2) * axis) << "\"/>\n";
+    }
+    p << indent << "<site name=\"wrist\" pos=\"" << Vec(options.p_PS) << "\" quat=\""
+      << Quat(options.R_PS) << "\"/>\n";
+    return p.str();
+  };
+
+  if (options.arm) {
+    x << ArmBodies(*options.arm, peg_contents, doc);
+    x << "  </worldbody>\n";
+    x << ArmActuatorsAndStart(*options.arm, *arm_start, doc);
+    x << "</mujoco>\n";
+    return x.str();
+  }
   if (dim == 2) {
     // The joints' zero is P at N's origin, upright: q = (x, y, θ) of P, as MakeFreeBody2d.
     x << "    <body name=\"peg\">\n";
@@ -290,23 +477,7 @@ std::string ExportMjcf(const io::Task& task, const MjcfOptions& options) {
       << Quat(X_NP.rotation()) << "\">\n";
     x << "      <freejoint name=\"peg\"/>\n";
   }
-  if (doc) {
-    x << "      <!-- Mass properties of a uniform solid (sim::MakePegBody), as the native"
-         " simulator's. -->\n";
-  }
-  x << "      <inertial pos=\"" << Vec(body.p_PCm) << "\" mass=\"" << Num(body.mass)
-    << "\" diaginertia=\"" << Vec(body.inertia_P) << "\"/>\n";
-  if (task.peg.shape == geometry::PegShape::kCylinder) {
-    x << "      <geom name=\"peg\" type=\"cylinder\" size=\"" << Num(r) << " " << Num(L / 2)
-      << "\" pos=\"" << Vec((L / 2) * axis) << "\"/>\n";
-  } else {
-    const Eigen::Vector3d half =
-        dim == 2 ? Eigen::Vector3d(r, L / 2, r) : Eigen::Vector3d(r, r, L / 2);
-    x << "      <geom name=\"peg\" type=\"box\" size=\"" << Vec(half) << "\" pos=\""
-      << Vec((L / 2) * axis) << "\"/>\n";
-  }
-  x << "      <site name=\"wrist\" pos=\"" << Vec(options.p_PS) << "\" quat=\""
-    << Quat(options.R_PS) << "\"/>\n";
+  x << peg_contents("      ");
   x << "    </body>\n  </worldbody>\n";
   if (dim == 2) {
     const Eigen::Matrix3d R = X_NP.rotation();

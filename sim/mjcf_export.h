@@ -13,12 +13,21 @@
 // Planar tasks become a slab of thickness 2 peg.radius in z with the peg on three joints
 // (slide x, slide y, hinge z at P): the motion is exactly planar and the joint coordinates are
 // those of control::MakeFreeBody2d. Spatial pegs have a free joint.
+//
+// With an arm (MjcfOptions::arm, `export-mjcf --robot`) the peg is welded to the arm's last
+// link instead: the arm's bodies nest from a static base body at X_NB, each on its hinge or
+// slide joint about its joint frame's z (the body frame B of control/robot_model.h), with the
+// mass properties of the robot model and a motor per joint taking the joint torque (or force)
+// as its control; the keyframe "start" holds the joint coordinates that put the peg at its start
+// pose. MuJoCo's joint-space model is then the one control::CalcMassMatrix, CalcBias and
+// CalcGravity compute for sim::MountPeg's model (tests/sim/mjcf_arm_test.cc).
 
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
 
 #include "io/task.h"
+#include "sim/arm_mount.h"
 
 namespace finemotion::sim {
 
@@ -41,6 +50,9 @@ struct MjcfOptions {
   // regular polygon whose inscribed circle is the bore, so the fit is the true one across a
   // face and looser by at most R (1/cos(pi/N) - 1) at its corners: 12 um at R = 10 mm, N = 64.
   int ring_segments = 64;
+  // The arm that holds the peg (its joints, inertias and motors; sim::StandardMount gives the
+  // mount every command uses); unset: the peg alone on its free (planar: three) joints.
+  std::optional<ArmMount> arm;
   // Document the choices in comments of the XML (export-mjcf); the engine's own copy skips
   // them.
   bool comments = true;
@@ -48,7 +60,8 @@ struct MjcfOptions {
 
 // The MJCF text. Throws std::invalid_argument for a task the export cannot represent (a
 // non-positive size; a hole narrower than the peg is allowed) or bad options (a non-finite pose, a
-// timestep outside (0, 0.01] s, fewer than 8 ring segments, a negative mu).
+// timestep outside (0, 0.01] s, fewer than 8 ring segments, a negative mu, an arm that is not a
+// joint tree of the task's dimension or cannot reach the start pose).
 std::string ExportMjcf(const io::Task& task, const MjcfOptions& options = MjcfOptions());
 
 // The contact parameters the export writes, for documents and tests: the contact time

@@ -25,22 +25,10 @@
 #include "control/plan_executor.h"
 #include "control/robot_model.h"
 #include "io/task.h"
+#include "sim/arm_mount.h"
 #include "sim/free_body_plant.h"
 
 namespace finemotion::sim {
-
-// The arm plant instead of the free object: `robot` (e.g. control::LoadRobot("arm7")) with its
-// base at X_NB in the nominal hole frame, holding the peg at X_EP in its last link; the start
-// configuration puts the peg at the start pose (SolvePegPose from q_seed), and a redundant
-// arm's null-space posture holds it there.
-struct ArmMount {
-  control::RobotModel robot;
-  Eigen::Isometry3d X_NB = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d X_EP = Eigen::Isometry3d::Identity();
-  control::VectorX q_seed;
-  double posture_kp = 25;  // 1/s²
-  double posture_kv = 10;  // 1/s
-};
 
 // The physics under the plan: the native simulator, or MuJoCo (sim/mujoco_plant.h: the same
 // free-object plant, controller model and sensor on MuJoCo's dynamics and contacts).

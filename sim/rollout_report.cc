@@ -49,6 +49,7 @@ std::string RolloutJson(const RolloutReport& report, const control::Plan& plan) 
   doc["plan"] = report.plan_source;
   doc["strategy"] = plan.strategy;
   doc["engine"] = report.engine;
+  doc["robot"] = report.robot;
   doc["seed"] = report.seed;
   doc["mu"] = JsonNumber(report.mu);
   doc["offset"] = OffsetJson(report);
@@ -91,7 +92,9 @@ std::string RolloutText(const RolloutReport& report, const control::Plan& plan) 
   const RolloutResult& r = report.result;
   std::ostringstream out;
   out << "simulate: " << report.task_source << " with " << report.plan_source << " ("
-      << plan.strategy << "), " << report.engine << " engine\n";
+      << plan.strategy << "), " << report.engine << " engine";
+  if (report.robot != "free") out << ", held by " << report.robot;
+  out << "\n";
   out << "  offset of the true hole:";
   if (report.offset.size() == 3) {
     out << " dx " << io::FormatLength(report.offset[0]) << ", dy "

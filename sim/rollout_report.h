@@ -20,7 +20,8 @@ struct RolloutReport {
   std::string task_source;
   std::string plan_source;
   std::string engine = "native";
-  std::vector<double> offset;                              // as typed: 3 (2D) or 6 (3D) values, SI
+  std::string robot = "free";  // what holds the peg: the task's robot (a name or a URDF path)
+  std::vector<double> offset;  // as typed: 3 (2D) or 6 (3D) values, SI
   Eigen::Isometry3d X_NT = Eigen::Isometry3d::Identity();  // the same offset as a pose
   std::uint64_t seed = 1;
   double mu = 0;

@@ -74,6 +74,7 @@ std::string ResumeMismatch(const CampaignResult& finished, const CampaignOptions
   }
   if (finished.dimension != dimension) return "its task's dimension differs";
   if (f.engine != options.engine) return "its engine differs";
+  if (f.robot != options.robot) return "its robot differs";
   if (finished.first_trial != options.shard.Begin(options.trials)) {
     return "it does not start at the shard's first trial";
   }
@@ -159,6 +160,7 @@ CampaignResult RunCampaign(const io::Task& task, const std::vector<StrategyRun>&
           SampledWorld world = SampleWorld(task, options.seed, trial, options.model_error);
           sim::RolloutOptions rollout = RolloutOptionsFor(world);
           rollout.engine = options.engine;
+          rollout.arm = options.arm;
           for (std::size_t s = 0; s < strategies.size(); ++s) {
             const control::Plan& plan = strategies[s].plan;
             result.strategies[s].trials[i] =

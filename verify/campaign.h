@@ -7,11 +7,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "control/plan.h"
 #include "io/task.h"
+#include "sim/arm_mount.h"
 #include "verify/world_sampler.h"
 
 namespace finemotion::verify {
@@ -37,6 +39,10 @@ struct CampaignOptions {
   ModelError model_error;
   Shard shard;                                // the part this run does
   sim::Engine engine = sim::Engine::kNative;  // the physics every trial runs on
+  // What holds the peg: "free" (the peg alone), or the arm the task names (its name or URDF
+  // path) with its mount (sim/arm_mount.h), which every trial runs (native engine only).
+  std::string robot = "free";
+  std::optional<sim::ArmMount> arm;
 };
 
 // What a campaign keeps of one rollout.

@@ -109,6 +109,7 @@ CampaignResult ReadCampaignReport(const std::string& text, const std::string& pa
     if (!engine) Fail(path, "engine", "must be native or mujoco");
     r.options.engine = *engine;
   }
+  if (j.contains("robot")) r.options.robot = Get<std::string>(j, "robot", path, "");
   const Json& shard = j.contains("shard") ? j["shard"] : Json();
   r.options.shard.index = Get<int>(shard, "index", path, "shard");
   r.options.shard.count = Get<int>(shard, "count", path, "shard");
@@ -180,6 +181,7 @@ CampaignResult MergeCampaigns(const std::vector<CampaignResult>& parts,
     }
     if (b.dimension != a.dimension) differs("dimension");
     if (b.options.engine != a.options.engine) differs("engine");
+    if (b.options.robot != a.options.robot) differs("robot");
     if (b.strategies.size() != a.strategies.size()) differs("strategies");
     for (std::size_t s = 0; s < a.strategies.size(); ++s) {
       if (b.strategies[s].strategy != a.strategies[s].strategy ||

@@ -134,6 +134,8 @@ std::string CampaignReportJson(const CampaignResult& result) {
   j["dimension"] = result.dimension;
   // Reports of the native engine (the default) keep the bytes they had before MuJoCo.
   if (o.engine != sim::Engine::kNative) j["engine"] = std::string(sim::ToString(o.engine));
+  // Likewise reports of the free object (the default) carry no robot.
+  if (o.robot != "free") j["robot"] = o.robot;
   const long first = result.first_trial, count = static_cast<long>(result.worlds.size());
   j["shard"] = {{"index", o.shard.index},
                 {"count", o.shard.count},
@@ -211,6 +213,7 @@ std::string CampaignReportText(const CampaignResult& result) {
       << io::FormatSignificant(100 * o.model_error.mass) << " %, centre of mass "
       << io::FormatLength(o.model_error.com) << ")";
   if (o.engine != sim::Engine::kNative) out << ", " << sim::ToString(o.engine) << " engine";
+  if (o.robot != "free") out << ", held by " << o.robot;
   out << "\n\n";
   out << std::left << std::setw(20) << "strategy" << std::setw(10) << "success" << std::setw(20)
       << "95 % interval" << std::setw(18) << "time median/p95" << std::setw(21)

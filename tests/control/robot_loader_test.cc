@@ -122,6 +122,16 @@ TEST(Urdf, ErrorsNameTheElement) {
   EXPECT_EQ(LoadError(Robot("<!-- " + Joint("x", "fixed", "a", "a") + " -->" + kMovingLink +
                             Joint("j1", "revolute", "base", "a"))),
             "no error");
+  // Found with the fuzz target after the first fix, which scanned the text by hand: a CDATA
+  // opener inside the XML declaration hid the self-loop from the scan (it skipped to the end
+  // of the file) but not from urdfdom's parser. The graph is now read with that very parser.
+  EXPECT_THAT(LoadError("<?xml versio<![CDATA[n=\"1.0\"?>\n" +
+                        Robot(kMovingLink + Joint("j1", "revolute", "base", "a") +
+                              Joint("side", "continuous", "a", "a"))),
+              HasSubstr("joint 'side': its child link 'a' is its parent"));
+  EXPECT_EQ(LoadError(Robot("<![CDATA[" + Joint("x", "fixed", "a", "a") + "]]>" + kMovingLink +
+                            Joint("j1", "revolute", "base", "a"))),
+            "no error");
   try {
     LoadUrdfFile("/nonexistent/robot.urdf");
     ADD_FAILURE();

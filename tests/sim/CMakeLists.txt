@@ -22,6 +22,6 @@ finemotion_add_test(sim_plant_test
 # build has MuJoCo; its own calls go straight to MuJoCo's API (an independent loader).
 if(FINEMOTION_MUJOCO)
   finemotion_add_test(sim_mujoco_test
-    SOURCES mjcf_export_test.cc mujoco_plant_test.cc
+    SOURCES mjcf_arm_test.cc mjcf_export_test.cc mujoco_plant_test.cc
     DEPS finemotion::sim mujoco::mujoco)
 endif()
