@@ -564,6 +564,26 @@ std::vector<Row> Rows() {
                   {},
                   "no/such/folder"});
   rows.push_back({"export_mjcf_unknown_option", export_mjcf + " --bogus" + keep, {}, "--bogus"});
+  rows.push_back({"export_mjcf_robot_of_a_free_task",
+                  export_mjcf + " --robot" + keep,
+                  {},
+                  "--robot: the task's robot is free"});
+
+  // A task held by an arm: MuJoCo runs the free object only, the zone map is the object's.
+  const std::string arm_task = "data/tasks/arm7_peg_in_hole.yaml";
+  rows.push_back({"simulate_arm_on_mujoco",
+                  "simulate " + arm_task + " --plan data/plans/guarded_insertion_3d.json" +
+                      " --engine mujoco" + keep,
+                  {},
+                  "--engine"});
+  rows.push_back({"verify_arm_on_both_engines",
+                  "verify " + arm_task + " --engine both --trials 2" + keep,
+                  {},
+                  "--engine"});
+  rows.push_back({"verify_zone_map_of_an_arm_task",
+                  "verify " + arm_task + " --zone-map" + keep,
+                  {},
+                  "--zone-map: measures the zones of the free object"});
 
   // schema.
   rows.push_back({"schema_no_name", "schema" + keep, {}, "NAME: missing; choose plan, task"});
