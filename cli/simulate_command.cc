@@ -89,12 +89,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out) {
   if (!options.estimate_com.empty())
     rollout.estimate_com_offset = ParseComOffset(options.estimate_com);
   rollout.record_trace = !options.trace_path.empty() || !options.svg_path.empty();
-  rollout.arm = TaskArm(task, options.task_path);
-  if (rollout.arm && engine == sim::Engine::kMujoco) {
-    throw io::InputError(OptionField("--engine mujoco"),
-                         "runs the free object only; the task's robot (" + RobotName(task) +
-                             ") runs on the native engine");
-  }
+  rollout.arm = TaskArm(task, options.task_path);  // on either engine
 
   sim::RolloutReport report;
   report.task_source = TaskSource(options.task_path, options.clearance, task);

@@ -135,11 +135,6 @@ PreparedCampaign Prepare(const VerifyOptions& options) {
   campaign.engine = ParseEngineOption(options.engine);
   campaign.arm = TaskArm(p.task, options.task_path);
   campaign.robot = RobotName(p.task);
-  if (campaign.arm && campaign.engine == sim::Engine::kMujoco) {
-    throw io::InputError(OptionField("--engine mujoco"),
-                         "runs the free object only; the task's robot (" + campaign.robot +
-                             ") runs on the native engine");
-  }
   p.runs = ChooseRuns(p.task, options);
   for (const verify::StrategyRun& run : p.runs) control::ValidatePlanForTask(run.plan, p.task);
   return p;
@@ -314,12 +309,6 @@ int RunCrossValidate(const VerifyOptions& options, std::ostream& out) {
   VerifyOptions native = options;
   native.engine = "native";  // the campaign options; RunCrossValidation sets each engine
   PreparedCampaign p = Prepare(native);
-  if (p.campaign.arm) {
-    throw io::InputError(OptionField("--engine both"),
-                         "compares the free object on both engines; MuJoCo does not run the "
-                         "task's robot (" +
-                             p.campaign.robot + ")");
-  }
   if (p.task.kind != io::TaskKind::kPegInHole) {
     throw io::InputError(OptionField("--engine both"),
                          "cross-validates peg_in_hole tasks (a clearance to vary)");

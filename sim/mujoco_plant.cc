@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contact/contact_state.h"
+#include "sim/arm_plant.h"
 #include "sim/free_body.h"
 #include "sim/free_body_plant.h"
 #include "sim/mjcf_export.h"
@@ -123,6 +124,12 @@ MujocoPlant::MujocoPlant(const io::Task& task, const Eigen::Isometry3d& X_NT, do
   export_options.timestep = options.timestep;
   export_options.ring_segments = options.ring_segments;
   export_options.comments = false;
+  export_options.arm = options.arm;
+  if (options.arm) {
+    arm_model_ = MountPeg(options.arm->robot, options.arm->X_NB, options.arm->X_EP,
+                          MakePegBody(task.peg, task.dimension));
+    arm_data_ = control::MakeData(*arm_model_);
+  }
   Loaded loaded = Load(ExportMjcf(task, export_options));
   if (loaded.model == nullptr) {
     throw std::invalid_argument("MuJoCo refused the scene: " + loaded.message);
@@ -131,15 +138,30 @@ MujocoPlant::MujocoPlant(const io::Task& task, const Eigen::Isometry3d& X_NT, do
   mj_->d = mj_makeData(mj_->m);
   mj_->peg_body = mj_name2id(mj_->m, mjOBJ_BODY, "peg");
   mj_->peg_geom = mj_name2id(mj_->m, mjOBJ_GEOM, "peg");
-  if (mj_->m->nkey > 0) mj_resetDataKeyframe(mj_->m, mj_->d, 0);  // planar: the start pose
+  // Planar: the start pose; an arm: the joint coordinates that put the peg there.
+  if (mj_->m->nkey > 0) mj_resetDataKeyframe(mj_->m, mj_->d, 0);
   sensor_.Reset(0, Vector6::Zero());
 }
 
 MujocoPlant::~MujocoPlant() = default;
 
+control::Vector6 MujocoPlant::ArmTwist() const {
+  const Eigen::Map<const Eigen::VectorXd> q(mj_->d->qpos, arm_model_->nq);
+  const Eigen::Map<const Eigen::VectorXd> v(mj_->d->qvel, arm_model_->nv);
+  control::CalcForwardKinematics(*arm_model_, q, arm_data_);
+  control::Jacobian J;
+  control::CalcJacobian(*arm_model_, arm_data_, arm_model_->tip_frame, Eigen::Vector3d::Zero(), J);
+  return J * v;
+}
+
 Eigen::Isometry3d MujocoPlant::X_NP() const {
   const mjtNum* q = mj_->d->qpos;
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (arm_model_) {
+    control::CalcForwardKinematics(*arm_model_,
+                                   Eigen::Map<const Eigen::VectorXd>(q, arm_model_->nq), arm_data_);
+    return control::CalcLinkPose(*arm_model_, arm_data_, arm_model_->tip_frame);
+  }
   if (planar_) {
     X.translation() = Eigen::Vector3d(q[0], q[1], 0);
     X.linear() = Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -153,11 +175,13 @@ Eigen::Isometry3d MujocoPlant::X_NP() const {
 // The free joint's linear velocity is that of the body frame's origin (P) in the world, its
 // angular velocity is in the body frame.
 Eigen::Vector3d MujocoPlant::v_NP() const {
+  if (arm_model_) return ArmTwist().head<3>();
   const mjtNum* v = mj_->d->qvel;
   return planar_ ? Eigen::Vector3d(v[0], v[1], 0) : Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
 Eigen::Vector3d MujocoPlant::w_N() const {
+  if (arm_model_) return ArmTwist().tail<3>();
   const mjtNum* v = mj_->d->qvel;
   if (planar_) return Eigen::Vector3d(0, 0, v[2]);
   return X_NP().linear() * Eigen::Vector3d(v[3], v[4], v[5]);
@@ -167,7 +191,10 @@ double MujocoPlant::time() const { return mj_->d->time; }
 
 void MujocoPlant::Read(control::PlantReading& reading) {
   reading.time = mj_->d->time;
-  if (planar_) {
+  if (arm_model_) {
+    reading.q = Eigen::Map<const Eigen::VectorXd>(mj_->d->qpos, arm_model_->nq);
+    reading.v = Eigen::Map<const Eigen::VectorXd>(mj_->d->qvel, arm_model_->nv);
+  } else if (planar_) {
     reading.q.resize(3);
     reading.v.resize(3);
     for (int i = 0; i < 3; ++i) {
@@ -241,11 +268,18 @@ void MujocoPlant::Advance(const Eigen::Ref<const Eigen::VectorXd>& tau, double p
   }
   mjModel* m = mj_->m;
   mjData* d = mj_->d;
+  if (tau.size() != m->nv) {
+    throw std::invalid_argument("MujocoPlant: " + std::to_string(tau.size()) +
+                                " generalized forces for " + std::to_string(m->nv) + " joints");
+  }
   const int steps = std::max(1, static_cast<int>(std::lround(period / options_.timestep)));
   // MuJoCo's step is the model's timestep; a period that is not a whole number of them is
   // rounded to the nearest (1 ms at 0.2 ms: exactly five).
   for (int k = 0; k < steps; ++k) {
-    if (planar_) {
+    if (arm_model_) {
+      // A motor per joint, gear 1: the control is the joint torque.
+      for (int i = 0; i < m->nu; ++i) d->ctrl[i] = tau(i);
+    } else if (planar_) {
       // The joints are P's x, y and the turn about z at P: Γ is their generalized force.
       for (int i = 0; i < 3; ++i) d->qfrc_applied[i] = tau(i);
     } else {
@@ -269,7 +303,11 @@ void MujocoPlant::Advance(const Eigen::Ref<const Eigen::VectorXd>& tau, double p
     bool finite = true;
     double speed2 = 0;
     for (int i = 0; i < m->nv; ++i) finite = finite && std::isfinite(d->qvel[i]);
-    for (int i = 0; i < (planar_ ? 2 : 3); ++i) speed2 += d->qvel[i] * d->qvel[i];
+    if (arm_model_) {
+      speed2 = finite ? v_NP().squaredNorm() : 0;
+    } else {
+      for (int i = 0; i < (planar_ ? 2 : 3); ++i) speed2 += d->qvel[i] * d->qvel[i];
+    }
     if (bad_after != bad_before || !finite || std::sqrt(speed2) > kRunawaySpeed) {
       // MuJoCo resets the state itself on a bad acceleration: either way the run is over.
       diverged_ = true;

@@ -11,16 +11,24 @@
 // Each plant owns its mjModel and mjData (nothing is shared between plants), so plants in
 // different threads are independent and a rollout's bytes do not depend on the thread count.
 // MuJoCo's headers stay in sim/mujoco_plant.cc.
+//
+// With an arm (MujocoPlantOptions::arm) the scene is export-mjcf --robot's: the peg welded to
+// the arm on its mount, the joint coordinates and velocities those of sim::MountPeg's model,
+// and Γ the joint torques, applied through the motors — the plant sim::ArmPlant is natively.
 
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
 #include "contact/friction_cone.h"
 #include "control/plant.h"
+#include "control/robot_dynamics.h"
+#include "control/robot_model.h"
 #include "io/task.h"
+#include "sim/arm_mount.h"
 #include "sim/ft_sensor.h"
 
 namespace finemotion::sim {
@@ -41,6 +49,7 @@ struct MujocoPlantOptions {
   ForceTorqueSensorOptions sensor;
   Eigen::Vector3d p_PS = Eigen::Vector3d::Zero();      // m: the sensor point in P
   Eigen::Matrix3d R_PS = Eigen::Matrix3d::Identity();  // the sensor frame in P
+  std::optional<ArmMount> arm;  // the arm that holds the peg; unset: the free peg
 };
 
 class MujocoPlant final : public control::Plant {
@@ -81,6 +90,10 @@ class MujocoPlant final : public control::Plant {
   MujocoPlantOptions options_;
   ForceTorqueSensor sensor_;
   bool planar_ = false;
+  // With an arm: its model with the peg (sim::MountPeg; the kinematics MuJoCo's equals, to
+  // 1e-12, tests/sim/mjcf_arm_test.cc), for the peg's pose and twist from MuJoCo's joints.
+  std::optional<control::RobotModel> arm_model_;
+  mutable control::RobotData arm_data_;
   Eigen::Vector3d p_PCm_ = Eigen::Vector3d::Zero();
   contact::Wrench contact_wrench_P_N_;
   std::string_view contact_state_ = "none";
@@ -90,6 +103,7 @@ class MujocoPlant final : public control::Plant {
   int failed_solves_ = 0;
   bool diverged_ = false;
   void ReadContacts();
+  control::Vector6 ArmTwist() const;  // (v of P's origin, ω) in N, from MuJoCo's q and q̇
 };
 
 }  // namespace finemotion::sim

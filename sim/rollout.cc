@@ -110,6 +110,7 @@ class MujocoRollout final : public RolloutPlant {
     m.sensor = options.plant.sensor;
     m.p_PS = options.plant.p_PS;
     m.R_PS = options.plant.R_PS;
+    m.arm = options.arm;
     return m;
   }
   MujocoPlant plant_;
@@ -177,13 +178,9 @@ RolloutResult RunRollout(const io::Task& task, const control::Plan& plan,
   controller_options.R_LS = options.plant.R_PS;
   std::unique_ptr<RolloutPlant> world;
   control::RobotModel estimate_model;
-  if (options.arm && options.engine == Engine::kMujoco) {
-    throw std::invalid_argument("the MuJoCo engine runs the free object only, not an arm");
-  }
-  if (options.engine == Engine::kMujoco) {
-    world = std::make_unique<MujocoRollout>(task, options, X_NP_start, mu);
-    estimate_model = MakeFreeBodyModel(estimate);
-  } else if (options.arm) {
+  if (options.arm) {
+    // The same arm, start configuration and controller model on either engine (MuJoCo's
+    // export puts the peg at X_NP_start by the same SolvePegPose from the same seed).
     const ArmMount& mount = *options.arm;
     const control::RobotModel truth =
         MountPeg(mount.robot, mount.X_NB, mount.X_EP, MakePegBody(task.peg, dim));
@@ -194,7 +191,14 @@ RolloutResult RunRollout(const io::Task& task, const control::Plan& plan,
       controller_options.posture_kp = mount.posture_kp;
       controller_options.posture_kv = mount.posture_kv;
     }
-    world = std::make_unique<ArmRollout>(truth, task, options, q0, mu);
+    if (options.engine == Engine::kMujoco) {
+      world = std::make_unique<MujocoRollout>(task, options, X_NP_start, mu);
+    } else {
+      world = std::make_unique<ArmRollout>(truth, task, options, q0, mu);
+    }
+  } else if (options.engine == Engine::kMujoco) {
+    world = std::make_unique<MujocoRollout>(task, options, X_NP_start, mu);
+    estimate_model = MakeFreeBodyModel(estimate);
   } else {
     world = std::make_unique<FreeRollout>(task, options, X_NP_start);
     estimate_model = MakeFreeBodyModel(estimate);

@@ -52,7 +52,7 @@ struct RolloutOptions {
   // inertia scaled, its centre of mass moved (m, in P). Defaults: a perfect model.
   double estimate_mass_scale = 1;
   Eigen::Vector3d estimate_com_offset = Eigen::Vector3d::Zero();
-  std::optional<ArmMount> arm;  // unset: the free-object plant (native engine only)
+  std::optional<ArmMount> arm;  // unset: the free-object plant (on either engine)
 };
 
 // One control step of a rollout, for traces and figures (in N unless named).

@@ -116,6 +116,7 @@ std::string CrossValidationJson(const CrossValidation& result) {
   j["task"] = result.task_source;
   if (!result.runs.empty()) {
     const CampaignOptions& o = result.runs.front().native.options;
+    if (o.robot != "free") j["robot"] = o.robot;  // as verify reports: only an arm is named
     j["seed"] = o.seed;
     j["trials_per_clearance"] = o.trials;
     j["model_error"] = {{"mass_fraction", JsonNumber(o.model_error.mass)},
@@ -175,6 +176,7 @@ std::string CrossValidationText(const CrossValidation& result) {
   if (!result.runs.empty()) {
     const CampaignOptions& o = result.runs.front().native.options;
     out << ", " << o.trials << " trials per clearance, seed " << o.seed;
+    if (o.robot != "free") out << ", held by " << o.robot;
   }
   out << "\n\n";
   out << std::left << std::setw(12) << "clearance" << std::setw(18) << "strategy" << std::setw(8)

@@ -569,17 +569,8 @@ std::vector<Row> Rows() {
                   {},
                   "--robot: the task's robot is free"});
 
-  // A task held by an arm: MuJoCo runs the free object only, the zone map is the object's.
+  // A task held by an arm: the zone map is the free object's.
   const std::string arm_task = "data/tasks/arm7_peg_in_hole.yaml";
-  rows.push_back({"simulate_arm_on_mujoco",
-                  "simulate " + arm_task + " --plan data/plans/guarded_insertion_3d.json" +
-                      " --engine mujoco" + keep,
-                  {},
-                  "--engine"});
-  rows.push_back({"verify_arm_on_both_engines",
-                  "verify " + arm_task + " --engine both --trials 2" + keep,
-                  {},
-                  "--engine"});
   rows.push_back({"verify_zone_map_of_an_arm_task",
                   "verify " + arm_task + " --zone-map" + keep,
                   {},

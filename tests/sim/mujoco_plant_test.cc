@@ -8,8 +8,11 @@
 #include <string>
 
 #include "control/plan_file.h"
+#include "control/robot_dynamics.h"
 #include "control/robot_loader.h"
 #include "io/task_loader.h"
+#include "sim/arm_mount.h"
+#include "sim/arm_plant.h"
 #include "sim/free_body.h"
 #include "sim/free_body_plant.h"
 #include "sim/rollout.h"
@@ -94,16 +97,68 @@ TEST(MujocoRollout, ShippedPlansOnBothEngines) {
   }
 }
 
-TEST(MujocoRollout, RefusesAnArm) {
+// The arm on MuJoCo (export-mjcf --robot's scene): under Γ = g(q) from our own model the arm
+// stays where it is (MuJoCo's g(q) is ours, tests/sim/mjcf_arm_test.cc), while under Γ = 0 it
+// falls; the peg's pose and twist the plant reports are MuJoCo's joints through our kinematics.
+TEST(MujocoArm, GravityCompensationHoldsTheArmAtRest) {
   const io::Task task = Shipped("cylinder_peg_in_hole.yaml");
-  const control::Plan plan = control::ReadPlan(std::string(FINEMOTION_SOURCE_DIR) +
-                                               "/data/plans/guarded_insertion_3d.json");
+  MujocoPlantOptions options;
+  options.arm = StandardMount(control::LoadRobot("arm7"), task);
+  const Eigen::Isometry3d X_NP(Eigen::Translation3d(0, 0, 0.02));  // 2 cm above the mouth
+  const control::RobotModel model =
+      MountPeg(options.arm->robot, options.arm->X_NB, options.arm->X_EP, MakePegBody(task.peg, 3));
+  control::RobotData data = control::MakeData(model);
+  for (const bool compensate : {true, false}) {
+    MujocoPlant plant(task, Eigen::Isometry3d::Identity(), 0.3, X_NP, options, 1);
+    EXPECT_LT((plant.X_NP().translation() - X_NP.translation()).norm(), 1e-9);
+    control::PlantReading reading;
+    plant.Read(reading);
+    const Eigen::VectorXd q0 = reading.q;
+    ASSERT_EQ(q0.size(), 7);
+    for (int k = 0; k < 200; ++k) {  // 0.2 s
+      plant.Read(reading);
+      control::CalcForwardKinematics(model, reading.q, data);
+      control::CalcGravity(model, data);
+      const Eigen::VectorXd tau =
+          compensate ? Eigen::VectorXd(data.gravity) : Eigen::VectorXd::Zero(7);
+      plant.Advance(tau, 1e-3);
+    }
+    plant.Read(reading);
+    const double drift = (reading.q - q0).cwiseAbs().maxCoeff();
+    if (compensate) {
+      EXPECT_LT(drift, 1e-7) << "rad";
+      EXPECT_LT(plant.v_NP().norm(), 1e-6);
+      EXPECT_EQ(plant.contact_state(), "none");
+    } else {
+      EXPECT_GT(drift, 1e-2) << "rad: the arm must fall without its gravity torques";
+    }
+  }
+}
+
+// The native arm test's rollout (tests/sim/arm_plant_test.cc) on MuJoCo: the 3D guarded
+// insertion inside the direct window, with the arm holding the tilt, succeeds on both engines
+// through the same phases.
+TEST(MujocoArm, GuardedInsertionInsideTheDirectWindowSucceedsOnBothEngines) {
+  const io::Task task = Shipped("cylinder_peg_in_hole.yaml");
+  control::Plan plan = control::ReadPlan(std::string(FINEMOTION_SOURCE_DIR) +
+                                         "/data/plans/guarded_insertion_3d.json");
+  for (control::Phase& phase : plan.phases) {
+    if (phase.gains) {
+      phase.gains->kvf_force /= 10;
+      phase.gains->kvf_moment /= 10;
+    }
+    phase.spec.sigma_tau = Eigen::Vector3d::Ones();
+  }
   RolloutOptions options;
+  options.X_NT = Eigen::Translation3d(1e-5, 0, 0) * Eigen::Isometry3d::Identity();
+  options.arm = StandardMount(control::LoadRobot("arm7"), task);
+  const RolloutResult native = RunRollout(task, plan, options);
   options.engine = Engine::kMujoco;
-  ArmMount mount;
-  mount.robot = control::LoadRobot("arm7");
-  options.arm = mount;
-  EXPECT_THROW(RunRollout(task, plan, options), std::invalid_argument);
+  const RolloutResult mujoco = RunRollout(task, plan, options);
+  EXPECT_TRUE(native.success) << native.detail;
+  EXPECT_TRUE(mujoco.success) << mujoco.detail;
+  EXPECT_EQ(mujoco.phases, native.phases);
+  EXPECT_GE(mujoco.final_depth, plan.success.depth);
 }
 
 // 1 um on 10 mm: the native engine resolves it, MuJoCo's soft contact does not. A cylinder
