@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/robot_dynamics.h"
+#include "io/svg_writer.h"  // io::XmlEscape: URDF names may hold any character
 #include "sim/arm_plant.h"
 #include "sim/free_body.h"
 
@@ -137,23 +138,6 @@ void Check(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("export-mjcf: " + what);
 }
 
-// Text for an XML attribute value: the characters XML reserves, escaped (URDF names may hold
-// any of them).
-std::string Xml(std::string_view text) {
-  std::string out;
-  for (const char ch : text) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += ch;
-    }
-  }
-  return out;
-}
-
 // The link a body carries: the first frame fixed to it (the child link of its joint; links
 // merged into it by fixed joints come later).
 const std::string& LinkName(const control::RobotModel& robot, int body) {
@@ -200,8 +184,8 @@ std::string ArmBodies(const ArmMount& arm,
   }
   std::ostringstream x;
   if (doc) {
-    x << "    <!-- The arm " << Xml(robot.name) << " (" << Xml(robot.source)
-      << "): each body is the body frame B of one joint (control/robot_model.h),\n"
+    // No names in the comment: a URDF's name or path may hold "--", which ends no XML comment.
+    x << "    <!-- The arm: each body is the body frame B of one joint (control/robot_model.h),\n"
          "         turning about (hinge) or sliding along (slide) its joint frame's z; inertials"
          " about the\n"
          "         centre of mass, from the robot model; no geoms: only the peg touches the hole,"
@@ -214,9 +198,9 @@ std::string ArmBodies(const ArmMount& arm,
   const std::function<void(int, int)> emit = [&](int j, int depth) {
     const control::Body& b = robot.bodies[j];
     const std::string in(6 + 2 * depth, ' ');
-    x << in << "<body name=\"arm." << Xml(LinkName(robot, j)) << "\" pos=\"" << Vec(b.p_PJ)
-      << "\" quat=\"" << Quat(b.R_PJ) << "\">\n";
-    x << in << "  <joint name=\"arm." << Xml(b.joint_name) << "\" type=\""
+    x << in << "<body name=\"arm." << io::XmlEscape(LinkName(robot, j)) << "\" pos=\""
+      << Vec(b.p_PJ) << "\" quat=\"" << Quat(b.R_PJ) << "\">\n";
+    x << in << "  <joint name=\"arm." << io::XmlEscape(b.joint_name) << "\" type=\""
       << (b.type == control::JointType::kRevolute ? "hinge" : "slide") << "\" axis=\"0 0 1\"/>\n";
     // Robot models keep the inertia about B's origin (I_o = I_c − m [c]×[c]×); MJCF takes it
     // about the centre of mass.
@@ -269,8 +253,8 @@ std::string ArmActuatorsAndStart(const ArmMount& arm, const control::VectorX& q0
   }
   x << "  <actuator>\n";
   for (const control::Body& b : arm.robot.bodies) {
-    x << "    <motor name=\"arm." << Xml(b.joint_name) << "\" joint=\"arm." << Xml(b.joint_name)
-      << "\" gear=\"1\"/>\n";
+    x << "    <motor name=\"arm." << io::XmlEscape(b.joint_name) << "\" joint=\"arm."
+      << io::XmlEscape(b.joint_name) << "\" gear=\"1\"/>\n";
   }
   x << "  </actuator>\n";
   x << "  <keyframe>\n    <key name=\"start\" qpos=\"";

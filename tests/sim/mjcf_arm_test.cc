@@ -22,14 +22,12 @@
 #include "sim/arm_plant.h"
 #include "sim/free_body.h"
 #include "sim/mjcf_export.h"
+#include "tests/support/mujoco_model_test.h"
 
 namespace finemotion::sim {
 namespace {
 
 constexpr double kRelTol = 1e-9;
-
-std::vector<std::string> warnings;
-void CatchWarning(const char* message) { warnings.emplace_back(message); }
 
 io::Task Task(const std::string& name) {
   return io::LoadTask(std::string(FINEMOTION_SOURCE_DIR) + "/data/tasks/" + name);
@@ -40,34 +38,7 @@ struct Case {
   std::string task;
 };
 
-class MjcfArm : public ::testing::TestWithParam<Case> {
- protected:
-  void SetUp() override {
-    warnings.clear();
-    previous_ = mju_user_warning;
-    mju_user_warning = CatchWarning;
-  }
-  void TearDown() override {
-    mju_user_warning = previous_;
-    if (d_ != nullptr) mj_deleteData(d_);
-    if (m_ != nullptr) mj_deleteModel(m_);
-  }
-  void Load(const std::string& xml) {
-    auto vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-    ASSERT_EQ(mj_makeEmptyFileVFS(vfs.get(), "arm.xml", static_cast<int>(xml.size())), 0);
-    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "arm.xml")], xml.data(), xml.size());
-    char error[1000] = "";
-    m_ = mj_loadXML("arm.xml", vfs.get(), error, sizeof error);
-    mj_deleteVFS(vfs.get());
-    ASSERT_NE(m_, nullptr) << error;
-    EXPECT_STREQ(error, "");
-    d_ = mj_makeData(m_);
-  }
-  mjModel* m_ = nullptr;
-  mjData* d_ = nullptr;
-  void (*previous_)(const char*) = nullptr;
-};
+class MjcfArm : public testing::MujocoModelTest, public ::testing::WithParamInterface<Case> {};
 
 TEST_P(MjcfArm, MujocosJointSpaceModelIsTheControllersModel) {
   const io::Task task = Task(GetParam().task);
@@ -130,7 +101,7 @@ TEST_P(MjcfArm, MujocosJointSpaceModelIsTheControllersModel) {
   // contact buffer overflows, no bad acceleration).
   mj_resetDataKeyframe(m_, d_, 0);
   for (int i = 0; i < 100; ++i) mj_step(m_, d_);
-  EXPECT_TRUE(warnings.empty()) << (warnings.empty() ? "" : warnings.front());
+  EXPECT_EQ(FirstWarning(), "");
 }
 
 INSTANTIATE_TEST_SUITE_P(BuiltInArms, MjcfArm,

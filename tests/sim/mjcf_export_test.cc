@@ -20,15 +20,13 @@
 #include "io/task_loader.h"
 #include "sim/free_body.h"
 #include "sim/mujoco_plant.h"
+#include "tests/support/mujoco_model_test.h"
 
 namespace finemotion::sim {
 namespace {
 
 // Rays are intersected in doubles against boxes: rounding of a few ulps of the positions.
 constexpr double kRayTol = 1e-12;  // m
-
-std::vector<std::string> warnings;
-void CatchWarning(const char* message) { warnings.emplace_back(message); }
 
 std::vector<std::filesystem::path> ShippedTasks() {
   std::vector<std::filesystem::path> tasks;
@@ -40,43 +38,15 @@ std::vector<std::filesystem::path> ShippedTasks() {
   return tasks;
 }
 
-// A model loaded from memory as MuJoCo's documentation says (a heap mjVFS), with the test's
-// own warning hook: MuJoCo's fixture style, warnings are failures.
-class MjcfLoad : public ::testing::Test {
+// The scene of a task in MuJoCo, with a ray cast against it.
+class MjcfLoad : public testing::MujocoModelTest {
  protected:
-  void SetUp() override {
-    warnings.clear();
-    previous_ = mju_user_warning;
-    mju_user_warning = CatchWarning;
-  }
-  void TearDown() override {
-    mju_user_warning = previous_;
-    if (d_ != nullptr) mj_deleteData(d_);
-    if (m_ != nullptr) mj_deleteModel(m_);
-  }
-  void Load(const std::string& xml) {
-    auto vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-    ASSERT_EQ(mj_makeEmptyFileVFS(vfs.get(), "t.xml", static_cast<int>(xml.size())), 0);
-    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "t.xml")], xml.data(), xml.size());
-    char error[1000] = "";
-    m_ = mj_loadXML("t.xml", vfs.get(), error, sizeof error);
-    mj_deleteVFS(vfs.get());
-    ASSERT_NE(m_, nullptr) << error;
-    EXPECT_STREQ(error, "");
-    d_ = mj_makeData(m_);
-    mj_forward(m_, d_);
-    EXPECT_TRUE(warnings.empty()) << warnings.front();
-  }
   // Distance along the unit direction u from p (in N) to the first hole geom; -1 for none.
   double Ray(const Eigen::Vector3d& p, const Eigen::Vector3d& u) const {
     int geom = -1;
     const mjtNum pnt[3] = {p.x(), p.y(), p.z()}, vec[3] = {u.x(), u.y(), u.z()};
     return mj_ray(m_, d_, pnt, vec, nullptr, 1, mj_name2id(m_, mjOBJ_BODY, "peg"), &geom);
   }
-  mjModel* m_ = nullptr;
-  mjData* d_ = nullptr;
-  void (*previous_)(const char*) = nullptr;
 };
 
 TEST_F(MjcfLoad, EveryShippedTaskLoadsWithoutErrorOrWarning) {
@@ -86,15 +56,12 @@ TEST_F(MjcfLoad, EveryShippedTaskLoadsWithoutErrorOrWarning) {
     Load(ExportMjcf(task));
     // A hundred steps at rest: no runtime warning either (contact buffers, bad accelerations).
     for (int i = 0; i < 100; ++i) mj_step(m_, d_);
-    EXPECT_TRUE(warnings.empty()) << (warnings.empty() ? "" : warnings.front());
+    EXPECT_EQ(FirstWarning(), "");
     // The peg's mass and inertia are those of the native simulator's body.
     const RigidBodyParams body = MakePegBody(task.peg, task.dimension);
     const int peg = mj_name2id(m_, mjOBJ_BODY, "peg");
     EXPECT_DOUBLE_EQ(m_->body_mass[peg], body.mass);
-    mj_deleteData(d_);
-    mj_deleteModel(m_);
-    d_ = nullptr;
-    m_ = nullptr;
+    Unload();
   }
 }
 
