@@ -15,6 +15,7 @@
 #include "control/robot_dynamics.h"
 #include "control/robot_loader.h"
 #include "io/task_loader.h"
+#include "sim/arm_mount.h"
 #include "sim/arm_plant.h"
 #include "sim/free_body.h"
 
@@ -27,14 +28,10 @@ constexpr int kRestart = 1000;  // steps: 0.5 s, the peg slides about 2 mm down 
 void BM_SimStepArm3d(benchmark::State& state) {
   const io::Task task =
       io::LoadTask(std::string(FINEMOTION_SOURCE_DIR) + "/data/tasks/cylinder_peg_in_hole.yaml");
-  const control::RobotModel robot = control::LoadRobot("arm7");
-  const Eigen::Isometry3d X_NB(Eigen::Translation3d(-0.56, 0, -0.47));
-  const Eigen::Isometry3d X_EP = Eigen::Translation3d(0, 0, 0.107 + task.peg.length) *
-                                 Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  const sim::ArmMount mount = sim::StandardMount(control::LoadRobot("arm7"), task);
   const sim::RigidBodyParams peg = sim::MakePegBody(task.peg, 3);
-  const control::RobotModel model = sim::MountPeg(robot, X_NB, X_EP, peg);
-  control::VectorX seed(7);
-  seed << 0, 0, 0, -1.8, 0, 1.8, 0.785;
+  const control::RobotModel model = sim::MountPeg(mount.robot, mount.X_NB, mount.X_EP, peg);
+  const control::VectorX& seed = mount.q_seed;
   // 5 mm deep, 20 µm off the axis: the side on the bore wall.
   const Eigen::Isometry3d X_NP(Eigen::Translation3d(2e-5, 0, -5e-3));
   const control::VectorX q0 = sim::SolvePegPose(model, X_NP, seed);

@@ -79,6 +79,15 @@ control::VectorX SolvePegPose(const control::RobotModel& model, const Eigen::Iso
                               " cannot reach the peg pose (no convergence)");
 }
 
+control::Vector6 PegTwist(const control::RobotModel& model,
+                          const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const Eigen::Ref<const Eigen::VectorXd>& v, control::RobotData& data) {
+  control::CalcForwardKinematics(model, q, data);
+  control::Jacobian J;
+  control::CalcJacobian(model, data, model.tip_frame, Eigen::Vector3d::Zero(), J);
+  return J * v;
+}
+
 ArmPlant::ArmPlant(control::RobotModel model, std::shared_ptr<const contact::ContactModel> contacts,
                    const Eigen::Isometry3d& X_NT, double bounding_radius,
                    const Eigen::Ref<const Eigen::VectorXd>& q0, const ArmPlantOptions& options,

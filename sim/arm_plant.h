@@ -43,6 +43,12 @@ control::RobotModel MountPeg(const control::RobotModel& robot, const Eigen::Isom
 control::VectorX SolvePegPose(const control::RobotModel& model, const Eigen::Isometry3d& X_NP,
                               const control::VectorX& q_seed);
 
+// The twist (v of P's origin, ω) in the model's world of the peg frame (the model's tip frame)
+// at joint state (q, v), through `data`'s buffers.
+control::Vector6 PegTwist(const control::RobotModel& model,
+                          const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const Eigen::Ref<const Eigen::VectorXd>& v, control::RobotData& data);
+
 struct ArmPlantOptions {
   double mu = 0.3;         // Coulomb coefficient at every contact
   double sim_step = 5e-4;  // s, as FreeBodyPlantOptions::sim_step

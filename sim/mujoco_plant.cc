@@ -146,12 +146,8 @@ MujocoPlant::MujocoPlant(const io::Task& task, const Eigen::Isometry3d& X_NT, do
 MujocoPlant::~MujocoPlant() = default;
 
 control::Vector6 MujocoPlant::ArmTwist() const {
-  const Eigen::Map<const Eigen::VectorXd> q(mj_->d->qpos, arm_model_->nq);
-  const Eigen::Map<const Eigen::VectorXd> v(mj_->d->qvel, arm_model_->nv);
-  control::CalcForwardKinematics(*arm_model_, q, arm_data_);
-  control::Jacobian J;
-  control::CalcJacobian(*arm_model_, arm_data_, arm_model_->tip_frame, Eigen::Vector3d::Zero(), J);
-  return J * v;
+  return PegTwist(*arm_model_, Eigen::Map<const Eigen::VectorXd>(mj_->d->qpos, arm_model_->nq),
+                  Eigen::Map<const Eigen::VectorXd>(mj_->d->qvel, arm_model_->nv), arm_data_);
 }
 
 Eigen::Isometry3d MujocoPlant::X_NP() const {

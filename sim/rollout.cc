@@ -143,13 +143,7 @@ class ArmRollout final : public RolloutPlant {
     a.R_PS = options.plant.R_PS;
     return a;
   }
-  control::Vector6 Twist() const {
-    control::CalcForwardKinematics(plant_.model(), plant_.q(), data_);
-    control::Jacobian J;
-    control::CalcJacobian(plant_.model(), data_, plant_.model().tip_frame, Eigen::Vector3d::Zero(),
-                          J);
-    return J * plant_.v();
-  }
+  control::Vector6 Twist() const { return PegTwist(plant_.model(), plant_.q(), plant_.v(), data_); }
   ArmPlant plant_;
   Eigen::Isometry3d X_NT_;
   mutable control::RobotData data_ = control::MakeData(plant_.model());  // Twist's buffers

@@ -40,7 +40,7 @@ struct CampaignOptions {
   Shard shard;                                // the part this run does
   sim::Engine engine = sim::Engine::kNative;  // the physics every trial runs on
   // What holds the peg: "free" (the peg alone), or the arm the task names (its name or URDF
-  // path) with its mount (sim/arm_mount.h), which every trial runs (native engine only).
+  // path) with its mount (sim/arm_mount.h), which every trial runs, on either engine.
   std::string robot = "free";
   std::optional<sim::ArmMount> arm;
 };

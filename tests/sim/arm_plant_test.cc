@@ -18,6 +18,7 @@
 #include "control/plan_file.h"
 #include "control/robot_loader.h"
 #include "io/task_loader.h"
+#include "sim/arm_mount.h"
 #include "sim/rollout.h"
 
 namespace finemotion::sim {
@@ -27,19 +28,9 @@ std::string DataPath(const std::string& relative) {
   return std::string(FINEMOTION_SOURCE_DIR) + "/" + relative;
 }
 
-// arm7 above the hole: its flange points down at about (0.56, 0, 0.54) m from the base at
-// q = (0, 0, 0, −1.8, 0, 1.8, 0.785); the base is placed so that the nominal hole is there.
-ArmMount Arm7Mount(double peg_length) {
-  ArmMount mount;
-  mount.robot = control::LoadRobot("arm7");
-  mount.X_NB = Eigen::Translation3d(-0.56, 0, -0.47) * Eigen::Isometry3d::Identity();
-  // The peg's top at the flange (0.107 m along link7's z), its axis against the flange's.
-  mount.X_EP = Eigen::Translation3d(0, 0, 0.107 + peg_length) *
-               Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
-  mount.q_seed.resize(7);
-  mount.q_seed << 0, 0, 0, -1.8, 0, 1.8, 0.785;
-  return mount;
-}
+// arm7 above the hole on the standard mount (sim/arm_mount.h): its flange points down at
+// about (0.56, 0, 0.54) m from the base at the ready posture (0, 0, 0, −1.8, 0, 1.8, 0.785).
+ArmMount Arm7Mount(const io::Task& task) { return StandardMount(control::LoadRobot("arm7"), task); }
 
 struct ArmScene {
   io::Task task;
@@ -51,7 +42,7 @@ struct ArmScene {
 ArmScene MakeScene(const Eigen::Isometry3d& X_NP) {
   ArmScene s;
   s.task = io::LoadTask(DataPath("data/tasks/cylinder_peg_in_hole.yaml"));
-  const ArmMount mount = Arm7Mount(s.task.peg.length);
+  const ArmMount mount = Arm7Mount(s.task);
   s.model = MountPeg(mount.robot, mount.X_NB, mount.X_EP, MakePegBody(s.task.peg, 3));
   s.q0 = SolvePegPose(s.model, X_NP, mount.q_seed);
   s.contacts = std::make_shared<contact::AnalyticContact>(s.task);
@@ -146,7 +137,7 @@ TEST(ArmPlant, GuardedInsertionInsideTheDirectWindowSucceedsLikeTheFreeObject) {
   // Inside the direct window (19.6 µm): the peg goes straight in.
   options.X_NT = Eigen::Translation3d(1e-5, 0, 0) * Eigen::Isometry3d::Identity();
   const RolloutResult free_object = RunRollout(task, plan, options);
-  options.arm = Arm7Mount(task.peg.length);
+  options.arm = Arm7Mount(task);
   // The damping of eq. 14 in force-controlled directions is Λ k_vf: the arm's Λ along z is
   // about ten times the 0.2 kg peg's, so a tenth of k_vf gives about the same speed. The arm
   // holds the tilt instead of leaving it to moment control: with the plan's tilt compliance
@@ -201,7 +192,7 @@ TEST(ArmPlant, ARunawayEndsAsUnstableWithFiniteResults) {
   plan.phases = {up};
   RolloutOptions options;
   options.start_height = 0.02;
-  options.arm = Arm7Mount(task.peg.length);
+  options.arm = Arm7Mount(task);
   const RolloutResult r = RunRollout(task, plan, options);
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.reason, control::FailureReason::kUnstable) << r.detail;
