@@ -4,6 +4,7 @@
 
 #include "cli/exit_codes.h"
 #include "cli/option_field.h"
+#include "cli/task_arm.h"
 #include "cli/task_option.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
@@ -48,8 +49,9 @@ int RunPlan(const PlanOptions& options, std::ostream& out) {
     throw io::InputError(OptionField("--strategy"), "'" + options.strategy + "': " + result.reason);
   }
   const std::string source = TaskSource(options.task_path, options.clearance, task);
-  const std::string report = options.json ? planner::PlanReportJson(result, source)
-                                          : planner::PlanReportText(result, source);
+  const std::vector<std::string> warnings = ArmWarnings(task, TaskArm(task, options.task_path));
+  const std::string report = options.json ? planner::PlanReportJson(result, source, warnings)
+                                          : planner::PlanReportText(result, source, warnings);
   std::vector<io::FileContents> files;
   if (!options.output_path.empty() && result.status == planner::PlanStatus::kPlanned) {
     files.push_back({options.output_path, planner::PlanFileJson(result)});

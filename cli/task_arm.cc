@@ -1,9 +1,11 @@
 #include "cli/task_arm.h"
 
+#include <sstream>
 #include <stdexcept>
 
 #include "control/robot_loader.h"
 #include "io/input_error.h"
+#include "sim/apparent_inertia.h"
 
 namespace finemotion::cli {
 
@@ -20,6 +22,45 @@ std::optional<sim::ArmMount> TaskArm(const io::Task& task, const std::string& ta
     where.field = "robot";
     throw io::InputError(where, e.what());
   }
+}
+
+std::vector<std::string> ArmWarnings(const io::Task& task,
+                                     const std::optional<sim::ArmMount>& mount) {
+  if (!mount) return {};
+  const sim::ApparentInertia a = sim::ApparentInertiaAtPeg(*mount, task);
+  // The insertion axis, and the tilt axis with the larger ratio (the one a pivot turns about
+  // least willingly).
+  const bool planar = task.dimension == 2;
+  const int up = planar ? 1 : 2;
+  int tilt = 2;
+  if (!planar) {
+    tilt =
+        a.arm_rotational.x() / a.peg_rotational.x() >= a.arm_rotational.y() / a.peg_rotational.y()
+            ? 0
+            : 1;
+  }
+  const char* axis = "xyz";
+  std::ostringstream s;
+  s.precision(3);
+  // Ratios as plain numbers ("1098 times", not "1.1e+03 times").
+  auto times = [](double ratio) {
+    std::ostringstream r;
+    r.setf(std::ios::fixed);
+    r.precision(ratio < 10 ? 1 : 0);
+    r << ratio << " times";
+    return r.str();
+  };
+  const double mass_ratio = a.arm_mass(up) / a.peg_mass(up);
+  const double rot_ratio = a.arm_rotational(tilt) / a.peg_rotational(tilt);
+  s << "the plan is made for the peg as a free object (the planner's model), but "
+    << RobotName(task)
+    << " holds it: at the centre of the peg's bottom face, in the ready posture, a force along "
+    << axis[up] << " meets " << a.arm_mass(up) << " kg (the peg alone " << a.peg_mass(up) << " kg, "
+    << times(mass_ratio) << ") and a moment about " << axis[tilt] << " " << a.arm_rotational(tilt)
+    << " kg m^2 (the peg alone " << a.peg_rotational(tilt) << " kg m^2, " << times(rot_ratio)
+    << "). Its force- and moment-controlled phases move about that many times slower on the "
+       "arm, and land that much harder; expect it to fail there (docs/simulator.md, \"Arms\").";
+  return {s.str()};
 }
 
 std::string RobotName(const io::Task& task) {

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "io/task.h"
 #include "sim/arm_mount.h"
@@ -14,6 +15,12 @@ namespace finemotion::cli {
 // loader refuses, or an arm the mount cannot use (a ready posture that does not point the
 // flange at the hole), is an io::InputError naming task_path's `robot`.
 std::optional<sim::ArmMount> TaskArm(const io::Task& task, const std::string& task_path);
+
+// What `plan` says when the task's robot is an arm: the planner's model is the peg as a free
+// object, and the arm's apparent inertia at the peg (sim/apparent_inertia.h) says how far that
+// is from the arm, along the insertion axis and about the tilt axes. Empty for `free`.
+std::vector<std::string> ArmWarnings(const io::Task& task,
+                                     const std::optional<sim::ArmMount>& mount);
 
 // How reports name the task's robot: the built-in's name, or the URDF file's path.
 std::string RobotName(const io::Task& task);

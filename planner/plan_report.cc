@@ -144,7 +144,8 @@ std::string CertificateText(const Certificate& c) {
 
 }  // namespace
 
-std::string PlanReportText(const PlanResult& result, const std::string& task_source) {
+std::string PlanReportText(const PlanResult& result, const std::string& task_source,
+                           const std::vector<std::string>& warnings) {
   std::ostringstream out;
   out << "finemotion plan: " << task_source << "\n";
   out << "strategy: " << result.strategy << " (" << ToString(result.status) << ")\n";
@@ -156,6 +157,8 @@ std::string PlanReportText(const PlanResult& result, const std::string& task_sou
     return out.str();
   }
   out << "\n" << Wrap(result.summary, 96, "") << "\n";
+  for (const std::string& w : warnings)
+    out << Wrap(std::string("warning: ").append(w), 96, "") << "\n";
   const control::Plan& plan = result.plan;
   out << "phases (W: nominal hole frame; O in the peg frame or in W; sigma 1 = position "
          "control, 0 = force/moment control, over x y z):\n";
@@ -184,7 +187,8 @@ std::string PlanFileJson(const PlanResult& result) {
   return control::WritePlanJson(plan);
 }
 
-std::string PlanReportJson(const PlanResult& result, const std::string& task_source) {
+std::string PlanReportJson(const PlanResult& result, const std::string& task_source,
+                           const std::vector<std::string>& warnings) {
   using io::detail::Json;
   Json j;
   j["format"] = "finemotion.plan_report/1";
@@ -193,6 +197,7 @@ std::string PlanReportJson(const PlanResult& result, const std::string& task_sou
   j["strategy"] = result.strategy;
   j["reason"] = result.reason;
   j["summary"] = result.summary;
+  j["warnings"] = warnings;
   j["certificate"] =
       result.certificate ? Json::parse(CertificateJson(*result.certificate)) : Json(nullptr);
   j["plan"] =

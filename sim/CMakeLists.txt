@@ -1,5 +1,6 @@
 finemotion_add_library(sim
   SOURCES
+    apparent_inertia.cc
     arm_mount.cc
     arm_plant.cc
     contact_dynamics.cc

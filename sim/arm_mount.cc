@@ -30,7 +30,7 @@ control::VectorX ReadyPosture(const control::RobotModel& robot) {
   if (robot.name == "arm7" && robot.nq == 7) {
     q << 0, 0, 0, -1.8, 0, 1.8, 0.785;
   } else if (robot.name == "puma560" && robot.nq == 6) {
-    q << 0, -kPi / 4, kPi / 2, 0, 3 * kPi / 4, 0;
+    q << 0, -kPi / 2, kPi, 0, kPi / 2, 0;
   } else if (robot.name == "planar3r" && robot.nq == 3) {
     q << 0.5, -1.5, -kPi / 2 + 1;
   }

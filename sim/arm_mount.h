@@ -37,7 +37,8 @@ struct ArmMount {
 
 // The posture the standard mount holds the peg in, rad (m for prismatic joints):
 //   arm7      (0, 0, 0, −1.8, 0, 1.8, 0.785): the flange 0.56 m out and 0.54 m up;
-//   puma560   (0, −π/4, π/2, 0, 3π/4, 0): the flange 0.60 m out and 0.63 m up;
+//   puma560   (0, −π/2, π, 0, π/2, 0): the wrist centre 0.43 m out, 0.15 m aside, 0.45 m up,
+//             the elbow a right angle from its singularity (q3 = atan2(d4, a3) ≈ 92.7°);
 //   planar3r  (0.5, −1.5, −π/2 + 1): the tip 0.51 m out, the elbow bent;
 // zeros for any other robot (a URDF's own zero posture: it must then point the flange down).
 control::VectorX ReadyPosture(const control::RobotModel& robot);

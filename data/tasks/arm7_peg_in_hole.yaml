@@ -6,11 +6,12 @@
 # down, the peg's top face on the flange.
 #
 # What to expect today: the planner's plans are made for the free object, and their gains
-# do not fit the arm. `finemotion verify data/tasks/arm7_peg_in_hole.yaml --trials 4` gives
-# 0 of 4, all missed without a contact (MuJoCo agrees, `--engine both`): the descent's force set-point pushes against the
-# arm's operational-space inertia at O (about ten times the peg's), under the same damping, and
-# the peg does not reach the mouth within the phase's timeout (docs/simulator.md, "Known
-# limits"). The task is here for that finding, and for `export-mjcf --robot`.
+# do not fit the arm, and `finemotion plan` says so with the figures. `finemotion verify
+# data/tasks/arm7_peg_in_hole.yaml --trials 4` gives 0 of 4, all missed without a contact
+# (MuJoCo agrees, `--engine both`): the descent's force set-point pushes against the arm's
+# operational-space inertia at O, 4.33 kg along z (22 times the peg's 0.2 kg), under the same
+# damping, and the peg does not reach the mouth within the phase's timeout (docs/simulator.md,
+# "Known limits"). The task is here for that finding, and for `export-mjcf --robot`.
 
 finemotion: 1
 task: peg_in_hole

@@ -79,6 +79,28 @@ TEST_F(PlanCli, JsonReportCarriesTheCertificateAndTheNominalMargin) {
   EXPECT_EQ(j.at("plan").at("certificate"), c);
 }
 
+// A task held by an arm: the plan is still the free object's, and the report says how far
+// that is from the arm (sim/apparent_inertia.h; the figures are checked there).
+TEST_F(PlanCli, AnArmTaskWarnsThatThePlanIsTheFreeObjects) {
+  const CliResult text = Run("plan data/tasks/arm7_peg_in_hole.yaml");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("warning: the plan is made for the peg as a free object"),
+            std::string::npos)
+      << text.out;
+  const CliResult json = Run("plan data/tasks/arm7_peg_in_hole.yaml --json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const nlohmann::json j = nlohmann::json::parse(json.out);
+  ASSERT_EQ(j.at("warnings").size(), 1u);
+  const std::string warning = j.at("warnings")[0];
+  EXPECT_NE(warning.find("arm7 holds it"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("4.33 kg (the peg alone 0.2 kg, 22 times)"), std::string::npos) << warning;
+  // The free object's own tasks carry none.
+  const CliResult free = Run("plan data/tasks/planar_two_point.yaml --json");
+  ASSERT_EQ(free.exit_code, 0) << free.err;
+  EXPECT_TRUE(nlohmann::json::parse(free.out).at("warnings").empty());
+  EXPECT_EQ(Run("plan data/tasks/planar_two_point.yaml").out.find("warning:"), std::string::npos);
+}
+
 TEST_F(PlanCli, InfeasibleExitsOneWithAReasonAndWritesNothing) {
   const fs::path task = WriteTask("far.yaml", R"(finemotion: 1
 task: peg_in_hole

@@ -8,10 +8,11 @@ finemotion_add_test(sim_test
     scene_test.cc
   DEPS finemotion::sim)
 
-# The plants the plan executor drives (free object, arm), the wrist sensor, and rollouts of the
-# shipped plans.
+# The plants the plan executor drives (free object, arm), the inertia an arm adds at the peg,
+# the wrist sensor, and rollouts of the shipped plans.
 finemotion_add_test(sim_plant_test
   SOURCES
+    apparent_inertia_test.cc
     arm_plant_test.cc
     ft_sensor_test.cc
     rollout_test.cc
