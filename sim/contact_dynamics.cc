@@ -71,6 +71,7 @@ void WriteFrictionEdges(const Eigen::Vector3d& nhat_H, const ContactDynamicsOpti
 struct ContactStepWorkspace {
   Eigen::Matrix3Xd edges;  // every contact's friction edges, side by side
   std::vector<int> edge_count, edge_offset, gamma_index;
+  std::vector<int> separating_active;  // SeparatingSolution's slip multipliers
   Eigen::MatrixXd G, MinvG, A, L;
   Eigen::VectorXd q;
 };
@@ -162,6 +163,41 @@ void RememberActiveSet(const std::vector<ContactJacobian>& contacts,
       }
     }
   }
+}
+
+// The step's LCP when every contact separates under the free velocity (each normal row's q,
+// the normal speed plus phi / h, is at least zero): no impulse, lambda = beta = 0, and each
+// contact's slip multiplier gamma_i its largest sliding speed against an edge, c max_j(-q_e),
+// which puts its cone row (mu lambda - E' beta = 0) in complementarity and every edge row at
+// or above zero. An exact solution in closed form, where Lemke's path runs through the edge
+// rows of contacts on one wall, which are equal to within their lever arms' difference (a
+// planar peg's two contacts on one side of the slot, 1e-6 m apart in x): the near-zero pivots
+// there left Lemke with rounding for a column and a false ray, and the step with frictionless
+// fallback impulses it counted as failed — the same zero impulses, found the hard way. Returns
+// false when some contact closes (Lemke's problem).
+bool SeparatingSolution(const Eigen::MatrixXd& L, const Eigen::VectorXd& q, int m,
+                        const std::vector<int>& edge_count, const std::vector<int>& edge_offset,
+                        const std::vector<int>& gamma_index, int first_gamma,
+                        std::vector<int>& active, LcpResult& out) {
+  if (m == 0 || q.head(m).minCoeff() < 0) return false;
+  const int n = static_cast<int>(q.size());
+  out.z = Eigen::VectorXd::Zero(n);
+  active.clear();
+  for (int i = 0; i < m; ++i) {
+    if (gamma_index[i] < 0) continue;
+    const int g = first_gamma + gamma_index[i];
+    double speed = 0;  // max over the edges of -q_e: how fast the contact slides against them
+    for (int j = 0; j < edge_count[i]; ++j) speed = std::max(speed, -q(m + edge_offset[i] + j));
+    if (speed > 0) {
+      out.z(g) = speed / L(m + edge_offset[i], g);  // L(e, g) = 1 / c on every edge of i
+      active.push_back(g);
+    }
+  }
+  out.w = L * out.z + q;
+  out.pivots = 0;
+  out.residual = LcpResidual(L, q, out.z);
+  out.status = LcpStatus::kSolved;
+  return true;
 }
 
 }  // namespace
@@ -277,7 +313,15 @@ ContactStepResult SolveContactStep(const Eigen::LLT<Eigen::MatrixXd>& M_llt,
     warm->lcp.n = n;
     lcp_warm = &warm->lcp;
   }
-  LcpResult lcp = SolveLcp(L, q, options.lcp, lcp_warm);
+  LcpResult lcp;
+  std::vector<int>& separating_active = ws.separating_active;
+  if (SeparatingSolution(L, q, m, edge_count, edge_offset, gamma_index, m + num_edges,
+                         separating_active, lcp) &&
+      lcp.residual <= options.lcp.residual_tolerance) {
+    if (lcp_warm != nullptr) lcp_warm->active = separating_active;  // increasing, as SolveLcp's
+  } else {
+    lcp = SolveLcp(L, q, options.lcp, lcp_warm);
+  }
   if (warm != nullptr) {
     RememberActiveSet(contacts, edge_count, edge_offset, gamma_index, m + num_edges, lcp.status,
                       *warm);

@@ -135,6 +135,53 @@ TEST(ContactDynamics, FailedSolveFallsBackToFrictionlessContact) {
   EXPECT_EQ(r.impulses[0].tangential_H, Eigen::Vector3d::Zero());
 }
 
+// Two contacts on one wall of a slot, a planar peg sliding down it while its free motion
+// separates from both: the answer is no impulse at all, each contact's slip multiplier its
+// sliding speed. The two contacts' friction rows differ only by their lever arms' difference
+// (0.75 µm in x here, as a rollout's contact model reports them), and Lemke's path through them
+// pivoted on that difference and ended in a false ray, counted as a failed step; the step now
+// solves this case in closed form.
+TEST(ContactDynamics, SeparatingContactsOnOneWallSlideFreelyInClosedForm) {
+  const double m = 0.2, I = 6.67e-5;  // kg, kg m² (the planar peg of the shipped tasks)
+  Eigen::MatrixXd M = Eigen::Vector3d(m, m, I).asDiagonal();
+  const Eigen::LLT<Eigen::MatrixXd> llt(M);
+  // Body frame at the peg's centre of mass; both contacts on the wall x = 0.01 m to its right.
+  auto contact = [](const Eigen::Vector3d& r, const Eigen::Vector3d& n, double phi) {
+    ContactJacobian c;
+    c.p_H = r;
+    c.nhat_H = n.normalized();
+    c.J_point = Eigen::MatrixXd::Zero(3, 3);
+    c.J_point(0, 0) = c.J_point(1, 1) = 1;
+    c.J_point(0, 2) = -r.y();  // v + ω × r, planar
+    c.J_point(1, 2) = r.x();
+    c.mu = 0.3;
+    c.phi = phi;
+    return c;
+  };
+  const std::vector<ContactJacobian> contacts = {
+      contact(Eigen::Vector3d(0.0100060922, 0.013, 0), Eigen::Vector3d(-1, -4.4e-5, 0), 1.39e-5),
+      contact(Eigen::Vector3d(0.0100068397, -0.004, 0), Eigen::Vector3d(-1, 0, 0), 1.32e-5)};
+  ContactDynamicsOptions options;
+  options.planar = true;
+  const double h = 5e-4;
+  const Eigen::Vector3d v(-0.01, -0.0128, 0.002);  // m/s, m/s, rad/s: sliding down, drifting off
+  const Eigen::Vector3d f = h * Eigen::Vector3d(0, -m * kGravity, 0);
+  const ContactStepResult r = SolveContactStep(llt, v, f, contacts, h, options);
+  ASSERT_EQ(r.status, ContactSolveStatus::kOk);
+  EXPECT_EQ(r.pivots, 0);
+  const Eigen::Vector3d v_free = v + llt.solve(f);
+  EXPECT_EQ(r.v_next, v_free);
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    EXPECT_EQ(r.impulses[i].normal, 0);
+    EXPECT_EQ(r.impulses[i].tangential_H, Eigen::Vector3d::Zero());
+    const Eigen::Vector3d n = contacts[i].nhat_H;
+    const Eigen::Vector3d u = contacts[i].J_point * v_free;  // the point's velocity
+    ASSERT_GT(n.dot(u) + contacts[i].phi / h, 0) << "the case must separate";
+    const double sliding = (u - n.dot(u) * n).norm();
+    EXPECT_NEAR(r.impulses[i].slip_multiplier, sliding, kClosedFormTol);
+  }
+}
+
 TEST(ContactDynamics, InvalidInputIsReportedNotThrown) {
   const PointMass body;
   std::vector<ContactJacobian> contacts = body.Contacts(0);
