@@ -287,6 +287,8 @@ prints a report: the strategy, a summary, the phases (reference point O, selecti
 and sigma_tau over x y z with 1 = position control, set-points, the guards that end each
 phase) and the certificate (what is guaranteed, the worst case, the nominal choice's figure
 for comparison, how it was checked). docs/planning.md explains each strategy.
+Every plan is made for the peg as a free object; for a task held by an arm (robot: arm7)
+the report warns how much heavier the arm makes the peg (JSON: warnings).
 
 Examples:
   finemotion plan data/tasks/planar_peg_in_hole.yaml -o plan.json
