@@ -200,6 +200,99 @@ bool SeparatingSolution(const Eigen::MatrixXd& L, const Eigen::VectorXd& q, int 
   return true;
 }
 
+// Edge rows of two contacts this close, relative to the rows' size in the Delassus metric,
+// belong to one line of contact (docs/simulator.md, "Contacts on one line").
+constexpr double kSameLineRelTol = 1e-3;
+
+// The LCP with the friction of contacts on one line merged, for the step whose exact LCP
+// Lemke could not solve. Contacts i, j are on one line when they have the same friction and
+// every friction edge of i has a Delassus row within kSameLineRelTol of j's: the same wall of
+// the slot, their lever arms a fraction of a micrometre apart. Their friction impulses then
+// act through the same generalized direction to within that difference, so only their sum
+// is determined, and Lemke, pivoting on the difference, meets false rays. Merged, a line
+// keeps every contact's normal impulse and gets one cone, sum of beta <= mu sum of lambda,
+// acting through the average of its contacts' edge columns; the answer is split back in
+// proportion to the normal impulses (equally when they vanish), each contact's slip
+// multiplier the line's. Its residual on the exact problem is about the rows' relative
+// difference (1e-5 in the rollouts that needed it), where the frictionless fallback drops
+// friction altogether. Returns false when no two contacts share a line, or Lemke fails on the
+// merged problem too; otherwise `z` is the answer in the exact problem's unknowns.
+bool SolveLinesMerged(const Eigen::MatrixXd& L, const Eigen::VectorXd& q, int m,
+                      const std::vector<int>& edge_count, const std::vector<int>& edge_offset,
+                      const std::vector<int>& gamma_index, int first_gamma, double c,
+                      const std::vector<ContactJacobian>& contacts, const LcpOptions& options,
+                      Eigen::VectorXd& z, int& pivots) {
+  // line[i]: the first contact of i's line.
+  std::vector<int> line(m);
+  bool any = false;
+  for (int i = 0; i < m; ++i) {
+    line[i] = i;
+    if (edge_count[i] == 0) continue;
+    for (int j = 0; j < i && line[i] == i; ++j) {
+      if (line[j] != j || edge_count[j] != edge_count[i] || contacts[j].mu != contacts[i].mu) {
+        continue;
+      }
+      bool same = true;
+      for (int e = 0; e < edge_count[i] && same; ++e) {
+        const auto ri = L.row(m + edge_offset[i] + e).head(first_gamma);
+        const auto rj = L.row(m + edge_offset[j] + e).head(first_gamma);
+        same = (ri - rj).norm() <= kSameLineRelTol * ri.norm();
+      }
+      if (same) line[i] = j, any = true;
+    }
+  }
+  if (!any) return false;
+  // The merged unknowns: every normal, then each line's edges, then each line's gamma.
+  std::vector<int> line_edge(m, -1), line_gamma(m, -1), line_size(m, 0);
+  int edges = 0, gammas = 0;
+  for (int i = 0; i < m; ++i) {
+    ++line_size[line[i]];
+    if (line[i] == i && edge_count[i] > 0) line_edge[i] = edges, edges += edge_count[i];
+    if (line[i] == i && gamma_index[i] >= 0) line_gamma[i] = gammas++;
+  }
+  const int k = m + edges, n = k + gammas;
+  // T maps the merged impulses (normals, line edges) to the exact ones: a line's edge impulse
+  // acts through the average of its contacts' edge columns.
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(first_gamma, k);
+  for (int i = 0; i < m; ++i) {
+    T(i, i) = 1;
+    const int r = line[i];
+    for (int e = 0; e < edge_count[i]; ++e) {
+      T(m + edge_offset[i] + e, m + line_edge[r] + e) = 1.0 / line_size[r];
+    }
+  }
+  Eigen::MatrixXd Lm = Eigen::MatrixXd::Zero(n, n);
+  Lm.topLeftCorner(k, k) = T.transpose() * L.topLeftCorner(first_gamma, first_gamma) * T;
+  Eigen::VectorXd qm = Eigen::VectorXd::Zero(n);
+  qm.head(k) = T.transpose() * q.head(first_gamma);
+  for (int i = 0; i < m; ++i) {
+    const int r = line[i];
+    if (line_gamma[r] < 0) continue;
+    const int g = k + line_gamma[r];
+    Lm(g, i) = contacts[i].mu / c;
+    if (r != i) continue;
+    for (int e = 0; e < edge_count[i]; ++e) {
+      Lm(m + line_edge[i] + e, g) = 1.0 / c;
+      Lm(g, m + line_edge[i] + e) = -1.0 / c;
+    }
+  }
+  const LcpResult merged = SolveLcp(Lm, qm, options);
+  pivots += merged.pivots;
+  if (merged.status != LcpStatus::kSolved && merged.status != LcpStatus::kInaccurate) return false;
+  z = Eigen::VectorXd::Zero(q.size());
+  std::vector<double> line_normal(m, 0.0);
+  for (int i = 0; i < m; ++i) z(i) = merged.z(i), line_normal[line[i]] += merged.z(i);
+  for (int i = 0; i < m; ++i) {
+    const int r = line[i];
+    const double share = line_normal[r] > 0 ? merged.z(i) / line_normal[r] : 1.0 / line_size[r];
+    for (int e = 0; e < edge_count[i]; ++e) {
+      z(m + edge_offset[i] + e) = share * merged.z(m + line_edge[r] + e);
+    }
+    if (gamma_index[i] >= 0) z(first_gamma + gamma_index[i]) = merged.z(k + line_gamma[r]);
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string_view ToString(ContactSolveStatus status) {
@@ -348,6 +441,23 @@ ContactStepResult SolveContactStep(const Eigen::LLT<Eigen::MatrixXd>& M_llt,
     if (lcp.status != LcpStatus::kInaccurate || retry.residual < lcp.residual) {
       lcp = std::move(retry);
       result.regularised = true;
+    }
+  }
+  // Still not solved: merge the friction of contacts on one line (SolveLinesMerged), and keep
+  // that answer when its residual on the exact problem beats what Lemke left.
+  if (lcp.status != LcpStatus::kSolved) {
+    Eigen::VectorXd z;
+    if (SolveLinesMerged(L, q, m, edge_count, edge_offset, gamma_index, m + num_edges, c, contacts,
+                         options.lcp, z, result.pivots)) {
+      const double residual = LcpResidual(L, q, z);
+      if (lcp.status != LcpStatus::kInaccurate || residual < lcp.residual) {
+        lcp.z = z;
+        lcp.w = L * z + q;
+        lcp.residual = residual;
+        lcp.status = residual <= options.lcp.residual_tolerance ? LcpStatus::kSolved
+                                                                : LcpStatus::kInaccurate;
+        result.lines_merged = true;
+      }
     }
   }
   result.lcp_status = lcp.status;

@@ -80,6 +80,10 @@ struct ContactStepResult {
   // Lemke failed on the exact LCP and succeeded with a tiny compliance on the Delassus block
   // (the residual above is still the exact problem's).
   bool regularised = false;
+  // Lemke failed on the exact LCP, and the answer is that of the problem with the friction of
+  // contacts on one line merged (docs/simulator.md, "Contacts on one line"); the status is then
+  // kInaccurate unless that answer meets the exact problem's tolerance.
+  bool lines_merged = false;
 };
 
 // The last step's LCP solution at each of its contacts, to guess this step's active set

@@ -1,7 +1,8 @@
 // Rollouts of the shipped plans on their tasks, checked against what the simulator's truth
 // and the plans imply: the truth overrides a plan that claims success too early, a rollout
 // is bit-identical when repeated, and the sliding of a stacked peg is measured from its first
-// contact.
+// contact; and at 3.75 µm of clearance, where the peg touches each wall of the slot twice,
+// a world that used to run away now goes in.
 
 #include "sim/rollout.h"
 
@@ -37,6 +38,25 @@ TEST(Rollout, TheTruthOverridesAPlanThatClaimsSuccessAboveTheHole) {
   EXPECT_EQ(r.reason, control::FailureReason::kMissed);
   EXPECT_LT(r.final_depth, 0);
   EXPECT_NE(r.detail.find("the truth disagrees"), std::string::npos) << r.detail;
+}
+
+// Once the peg is in the 3.75 µm slot it touches each wall at two points whose lever arms
+// differ by about a micrometre: their friction rows are equal to within 1e-4, Lemke met false
+// rays there, and the frictionless fallback (dropping friction from a peg held by it) threw
+// this world's peg out at 6.4 mm deep (`unstable` at 2.279 s, 22 failed steps). Merging the
+// friction of contacts on one line (docs/simulator.md) keeps friction in those steps.
+TEST(Rollout, TwoContactsOnEachWallOfATightSlotKeepTheirFriction) {
+  const io::Task task = io::LoadTask(DataPath("tests/sim/data/planar_3um75_clearance.yaml"));
+  const control::Plan plan =
+      control::ReadPlan(DataPath("tests/sim/data/planar_3um75_one_point.json"));
+  RolloutOptions options;
+  options.X_NT =
+      geometry::ToIsometry(geometry::Pose2{1.0374863526447037e-06, 0, 0.0078443724009518295});
+  options.mu = 0.3;
+  options.seed = 4570290814603031972u;
+  const RolloutResult r = RunRollout(task, plan, options);
+  EXPECT_TRUE(r.success) << r.detail;
+  EXPECT_GT(r.final_depth, 0.02);
 }
 
 TEST(Rollout, RepeatsBitForBit) {
