@@ -49,7 +49,7 @@ int RunPlan(const PlanOptions& options, std::ostream& out) {
     throw io::InputError(OptionField("--strategy"), "'" + options.strategy + "': " + result.reason);
   }
   const std::string source = TaskSource(options.task_path, options.clearance, task);
-  const std::vector<std::string> warnings = ArmWarnings(task, TaskArm(task, options.task_path));
+  const std::vector<std::string> warnings = ArmWarnings(task, options.task_path);
   const std::string report = options.json ? planner::PlanReportJson(result, source, warnings)
                                           : planner::PlanReportText(result, source, warnings);
   std::vector<io::FileContents> files;

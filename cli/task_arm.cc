@@ -24,10 +24,26 @@ std::optional<sim::ArmMount> TaskArm(const io::Task& task, const std::string& ta
   }
 }
 
-std::vector<std::string> ArmWarnings(const io::Task& task,
-                                     const std::optional<sim::ArmMount>& mount) {
+std::vector<std::string> ArmWarnings(const io::Task& task, const std::string& task_path) {
+  std::optional<sim::ArmMount> mount;
+  try {
+    mount = TaskArm(task, task_path);
+  } catch (const io::InputError& e) {
+    std::string why = "the plan is made for the peg as a free object, and the task's robot ";
+    why += RobotName(task);
+    why += " cannot run it in simulate or verify: ";
+    why += e.what();
+    return {why};
+  }
   if (!mount) return {};
-  const sim::ApparentInertia a = sim::ApparentInertiaAtPeg(*mount, task);
+  sim::ApparentInertia a;
+  try {
+    a = sim::ApparentInertiaAtPeg(*mount, task);
+  } catch (const std::invalid_argument& e) {  // a singular ready posture
+    std::string why = "the plan is made for the peg as a free object, and ";
+    why += e.what();
+    return {why};
+  }
   // The insertion axis, and the tilt axis with the larger ratio (the one a pivot turns about
   // least willingly).
   const bool planar = task.dimension == 2;

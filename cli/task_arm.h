@@ -18,9 +18,10 @@ std::optional<sim::ArmMount> TaskArm(const io::Task& task, const std::string& ta
 
 // What `plan` says when the task's robot is an arm: the planner's model is the peg as a free
 // object, and the arm's apparent inertia at the peg (sim/apparent_inertia.h) says how far that
-// is from the arm, along the insertion axis and about the tilt axes. Empty for `free`.
-std::vector<std::string> ArmWarnings(const io::Task& task,
-                                     const std::optional<sim::ArmMount>& mount);
+// is from the arm, along the insertion axis and about the tilt axes. An arm that `simulate`
+// would refuse (TaskArm's error) is said as a warning too: planning does not need the arm.
+// Empty for `free`.
+std::vector<std::string> ArmWarnings(const io::Task& task, const std::string& task_path);
 
 // How reports name the task's robot: the built-in's name, or the URDF file's path.
 std::string RobotName(const io::Task& task);
