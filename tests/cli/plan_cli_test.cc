@@ -104,15 +104,10 @@ TEST_F(PlanCli, AnArmTaskWarnsThatThePlanIsTheFreeObjects) {
 // Planning does not need the arm: a robot that simulate would refuse is a warning, not an
 // error (the plan is the free object's either way).
 TEST_F(PlanCli, AnArmThatCannotRunTheTaskIsAWarningNotAnError) {
-  const fs::path task = WriteTask("planar_urdf_on_3d.yaml", R"(finemotion: 1
-task: peg_in_hole
-dimension: 3
-peg: {shape: cylinder, radius: 10 mm, length: 60 mm, mass: 0.2 kg}
-hole: {shape: round, radius: 10.02 mm, depth: 30 mm}
-contact: {friction: 0.3}
-uncertainty: {position: 0.1 mm, orientation: 0.5 deg}
-robot: )" + std::string(FINEMOTION_SOURCE_DIR) + R"(/data/robots/two_link_planar.urdf
-)");
+  const std::string source = FINEMOTION_SOURCE_DIR;
+  const fs::path task = WriteTask("planar_urdf_on_3d.yaml",
+                                  ReadFile(source + "/data/tasks/cylinder_peg_in_hole.yaml") +
+                                      "robot: " + source + "/data/robots/two_link_planar.urdf\n");
   const CliResult r = Run("plan " + task.string() + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);

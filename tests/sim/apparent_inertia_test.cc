@@ -1,5 +1,5 @@
 // The apparent inertia at the peg against closed forms (the peg alone: a cylinder and a planar
-// lamina), against a second route through the controller's operational-space model (the arm),
+// lamina), against the dense textbook formula (the arm),
 // and against the physical law that holding the peg never makes it lighter: Λ_arm ⪰ Λ_peg,
 // so every diagonal entry of the arm's Λ0 is at least the peg's.
 
@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <string>
 
-#include "control/operational_space.h"
 #include "control/robot_dynamics.h"
 #include "control/robot_loader.h"
 #include "io/task_loader.h"
@@ -61,9 +61,9 @@ TEST(ApparentInertia, APlanarPegFillsOnlyItsPlane) {
   EXPECT_EQ(a.arm_rotational.y(), 0);
 }
 
-// The arm's figures from the controller's own operational-space model at P (a factored,
-// scaled LDLᵀ of J0 A⁻¹ J0ᵀ, formed into Λ0).
-TEST(ApparentInertia, TheArmAgreesWithTheControllersOperationalSpaceModel) {
+// The arm's figures (the controller's factored, scaled LDLᵀ of J0 A⁻¹ J0ᵀ) against the
+// textbook formula written densely: Λ0 = (J0 A⁻¹ J0ᵀ)⁻¹ with Eigen's inverses.
+TEST(ApparentInertia, TheArmIsTheDenseInverseOfItsInverseInertia) {
   const io::Task task = LoadShippedTask("cylinder_peg_in_hole.yaml");
   for (const char* robot : {"arm7", "puma560"}) {
     SCOPED_TRACE(robot);
@@ -72,15 +72,15 @@ TEST(ApparentInertia, TheArmAgreesWithTheControllersOperationalSpaceModel) {
     const control::RobotModel model =
         MountPeg(mount.robot, mount.X_NB, mount.X_EP, MakePegBody(task.peg, 3));
     control::RobotData data = control::MakeData(model);
-    const control::VectorX v = control::VectorX::Zero(model.nv);
-    control::CalcJointSpaceModel(model, mount.q_seed, v, data);
-    control::OperationalSpaceModel os = control::MakeOperationalSpaceModel(model);
-    control::CalcOperationalSpaceModel(model, data, model.tip_frame, Eigen::Vector3d::Zero(), v,
-                                       control::OperationalSpaceOptions(), os);
-    ASSERT_EQ(os.status, control::OperationalSpaceStatus::kOk);
+    control::CalcJointSpaceModel(model, mount.q_seed, control::VectorX::Zero(model.nv), data);
+    control::Jacobian J(6, model.nv);
+    control::CalcJacobian(model, data, model.tip_frame, Eigen::Vector3d::Zero(), J);
+    const Eigen::MatrixXd A = data.mass_matrix;
+    const Eigen::MatrixXd J0 = J;
+    const Eigen::MatrixXd lambda = (J0 * A.inverse() * J0.transpose()).inverse();
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(a.arm_mass(i), os.lambda(i, i), 1e-9 * a.arm_mass(i));
-      EXPECT_NEAR(a.arm_rotational(i), os.lambda(i + 3, i + 3), 1e-9 * a.arm_rotational(i));
+      EXPECT_NEAR(a.arm_mass(i), lambda(i, i), 1e-9 * a.arm_mass(i));
+      EXPECT_NEAR(a.arm_rotational(i), lambda(i + 3, i + 3), 1e-9 * a.arm_rotational(i));
     }
   }
 }
